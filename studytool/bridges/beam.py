@@ -1,0 +1,453 @@
+"""Continuous beams: lumped masses, exact distributed flexibility (seed Art. 4.1, 6.1, 7, 8).
+
+The beam is any number of spans with pinned supports at the span ends (either
+outer end may be free: a cantilever), flexural rigidity ``EI`` and mass per
+length ``ρ`` uniform within each span. Each span is divided into equal panels;
+a mass sits at every panel node that is not a support, made of the half panels
+on either side (the half panel next to a support goes into the support).
+
+Statics are exact for the Euler-Bernoulli beam: the beam is meshed into
+Hermite cubic elements with nodes at every panel node and every output
+section, which reproduces the continuous beam's deflections and moments
+exactly; a load between mesh nodes adds the fixed-fixed element's local
+solution. The stiffness on the mass DOFs is the inverse of the continuous
+beam's flexibility between them, as the seed's Lin moment distribution
+computes it (Art. 7). Units are any consistent set.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+import numpy as np
+from scipy import linalg
+
+from studytool.bridges.base import Effect, FloatArray
+from studytool.errors import ModelError
+
+_MERGE_TOL = 1e-9  # relative: mesh points closer than this (× length) are one node
+
+
+def _as_tuple(value: float | tuple[float, ...] | list[float], count: int, name: str) -> tuple[float, ...]:
+    values = (float(value),) * count if np.isscalar(value) else tuple(float(v) for v in value)  # type: ignore[arg-type]
+    if len(values) != count:
+        msg = f"{name}: found {len(values)} values for {count} spans; give one value or one per span"
+        raise ModelError(msg)
+    return values
+
+
+@dataclass(frozen=True)
+class ContinuousBeam:
+    """A continuous beam: spans ``span_lengths`` [length], ``flexural_rigidity`` EI
+    [force·length²] and ``mass_per_length`` ρ [mass/length] per span (or one value
+    for all), ``panels`` per span, free (cantilever) outer ends by flag, and the
+    output ``sections`` (default: mid-span deflection and moment of every span,
+    moments over interior supports, every reaction)."""
+
+    span_lengths: tuple[float, ...]
+    panels: tuple[int, ...]
+    flexural_rigidity: float | tuple[float, ...] = 1.0
+    mass_per_length: float | tuple[float, ...] = 1.0
+    free_left: bool = False
+    free_right: bool = False
+    sections: tuple[Effect, ...] = field(default=())
+
+    def __post_init__(self) -> None:
+        n = len(self.span_lengths)
+        if n == 0:
+            msg = "span_lengths: found no spans; expected at least one positive length"
+            raise ModelError(msg)
+        if len(self.panels) != n:
+            msg = f"panels: found {len(self.panels)} values for {n} spans; expected one per span"
+            raise ModelError(msg)
+        for i, (length, p) in enumerate(zip(self.span_lengths, self.panels, strict=True)):
+            if not length > 0:
+                msg = f"span {i + 1} length: found {length}; expected a positive length"
+                raise ModelError(msg)
+            if int(p) != p or p < 1:
+                msg = f"span {i + 1} panels: found {p}; expected a whole number of panels, 1 or more"
+                raise ModelError(msg)
+        for name in ("flexural_rigidity", "mass_per_length"):
+            for i, v in enumerate(_as_tuple(getattr(self, name), n, name)):
+                if not v > 0:
+                    msg = f"span {i + 1} {name}: found {v}; expected a positive value"
+                    raise ModelError(msg)
+        supports = n + 1 - int(self.free_left) - int(self.free_right)
+        if supports < 2 and not (n == 1 and supports == 1):
+            msg = "supports: the beam is a mechanism; keep at least two supports, or one span with one end free"
+            raise ModelError(msg)
+        if n == 1 and self.free_left and self.free_right:
+            msg = "supports: a single span with both ends free has no support; fix at least one end"
+            raise ModelError(msg)
+
+    @classmethod
+    def three_span(
+        cls,
+        span_ratio: float = 0.8,
+        side_panels: int = 3,
+        center_panels: int = 4,
+        center_span: float = 1.0,
+        flexural_rigidity: float = 1.0,
+        mass_per_length: float = 1.0,
+    ) -> ContinuousBeam:
+        """The seed's bridge: spans a·L, L, a·L with the sections of Fig. 7
+        (D1, M1, D4, M4 at 0.42·aL from the end supports; Dc, Mc at mid-span;
+        M2, M3 over the piers, hogging; R1-R4)."""
+        a, length = span_ratio, center_span
+        if not a > 0:
+            msg = f"span_ratio a: found {a}; expected a positive ratio of side to centre span"
+            raise ModelError(msg)
+        total = (1 + 2 * a) * length
+        x1, xc = 0.42 * a * length, (a + 0.5) * length
+        sections = (
+            Effect("D1", "deflection", "deflection", x1),
+            Effect("Dc", "deflection", "deflection", xc),
+            Effect("D4", "deflection", "deflection", total - x1),
+            Effect("M1", "moment", "positive moment", x1),
+            Effect("M2", "moment", "negative moment", a * length, sense=-1),
+            Effect("Mc", "moment", "positive moment", xc),
+            Effect("M3", "moment", "negative moment", (1 + a) * length, sense=-1),
+            Effect("M4", "moment", "positive moment", total - x1),
+            Effect("R1", "reaction", "reaction", 0.0),
+            Effect("R2", "reaction", "reaction", a * length),
+            Effect("R3", "reaction", "reaction", (1 + a) * length),
+            Effect("R4", "reaction", "reaction", total),
+        )
+        return cls(
+            span_lengths=(a * length, length, a * length),
+            panels=(side_panels, center_panels, side_panels),
+            flexural_rigidity=flexural_rigidity,
+            mass_per_length=mass_per_length,
+            sections=sections,
+        )
+
+    @classmethod
+    def simple_span(
+        cls, length: float = 1.0, panels: int = 4, flexural_rigidity: float = 1.0, mass_per_length: float = 1.0
+    ) -> ContinuousBeam:
+        """A simply supported span with mid-span and quarter-point sections and both reactions."""
+        sections = (
+            Effect("Dq", "deflection", "deflection", 0.25 * length),
+            Effect("Dc", "deflection", "deflection", 0.5 * length),
+            Effect("Mq", "moment", "positive moment", 0.25 * length),
+            Effect("Mc", "moment", "positive moment", 0.5 * length),
+            Effect("R1", "reaction", "reaction", 0.0),
+            Effect("R2", "reaction", "reaction", length),
+        )
+        return cls((length,), (panels,), flexural_rigidity, mass_per_length, sections=sections)
+
+    def default_sections(self) -> tuple[Effect, ...]:
+        """Mid-span deflection and moment per span, hogging moments over interior supports, reactions."""
+        edges = np.concatenate([[0.0], np.cumsum(self.span_lengths)])
+        out: list[Effect] = []
+        for i in range(len(self.span_lengths)):
+            mid = 0.5 * (edges[i] + edges[i + 1])
+            out.append(Effect(f"D{i + 1}m", "deflection", "deflection", mid))
+        for i in range(len(self.span_lengths)):
+            mid = 0.5 * (edges[i] + edges[i + 1])
+            out.append(Effect(f"M{i + 1}m", "moment", "positive moment", mid))
+        for k, x in enumerate(self.support_positions):
+            if 0 < x < edges[-1]:
+                out.append(Effect(f"Ms{k + 1}", "moment", "negative moment", x, sense=-1))
+        for k, x in enumerate(self.support_positions):
+            out.append(Effect(f"R{k + 1}", "reaction", "reaction", x))
+        return tuple(out)
+
+    @property
+    def support_positions(self) -> tuple[float, ...]:
+        edges = np.concatenate([[0.0], np.cumsum(self.span_lengths)])
+        keep = np.ones(edges.size, dtype=bool)
+        keep[0] = not self.free_left
+        keep[-1] = not self.free_right
+        return tuple(float(x) for x in edges[keep])
+
+    def model(self) -> BeamModel:
+        """Build (once per call) the numeric lumped-mass model."""
+        return BeamModel(self)
+
+
+class BeamModel:
+    """The built lumped-mass beam: masses, stiffness and vectorised influence functions.
+
+    Attributes: ``length`` (total), ``dof_positions`` x_r of the masses,
+    ``masses`` m_r, ``stiffness`` K = F⁻¹ on the mass DOFs, ``flexibility`` F,
+    ``effects`` (the output sections).
+    """
+
+    def __init__(self, beam: ContinuousBeam) -> None:
+        self.beam = beam
+        nspan = len(beam.span_lengths)
+        ei = _as_tuple(beam.flexural_rigidity, nspan, "flexural_rigidity")
+        rho = _as_tuple(beam.mass_per_length, nspan, "mass_per_length")
+        edges = np.concatenate([[0.0], np.cumsum(beam.span_lengths)])
+        self.length = float(edges[-1])
+        tol = _MERGE_TOL * self.length
+        self.effects: tuple[Effect, ...] = beam.sections or beam.default_sections()
+        for eff in self.effects:
+            if eff.kind not in ("deflection", "moment", "reaction", "shear"):
+                msg = f"section {eff.name}: found kind {eff.kind!r}; expected deflection, moment, reaction or shear"
+                raise ModelError(msg)
+            if not -tol <= eff.position <= self.length + tol:
+                msg = (
+                    f"section {eff.name}: found position {eff.position:g}; "
+                    f"expected a point on the beam, 0 to {self.length:g}"
+                )
+                raise ModelError(msg)
+
+        # Panel nodes with their lumped masses.
+        panel_x: list[float] = []
+        panel_m: list[float] = []
+        for i in range(nspan):
+            h = beam.span_lengths[i] / beam.panels[i]
+            for j in range(beam.panels[i] + 1):
+                x = edges[i] + j * h
+                m = 0.5 * rho[i] * h * ((j > 0) + (j < beam.panels[i]))
+                if panel_x and abs(panel_x[-1] - x) <= tol:
+                    panel_m[-1] += m
+                else:
+                    panel_x.append(x)
+                    panel_m.append(m)
+        supports = np.array(beam.support_positions)
+        px = np.array(panel_x)
+        is_support = np.array([np.any(np.abs(supports - x) <= tol) for x in px])
+        self.dof_positions: FloatArray = px[~is_support]
+        self.masses: FloatArray = np.array(panel_m)[~is_support]
+
+        # Mesh: panel nodes plus section points.
+        pts = sorted(set(panel_x) | {e.position for e in self.effects if e.kind != "reaction"})
+        mesh: list[float] = []
+        for x in pts:
+            if not mesh or x - mesh[-1] > tol:
+                mesh.append(float(x))
+        self.mesh_x = np.array(mesh)
+        nn = self.mesh_x.size
+        self._elem_len = np.diff(self.mesh_x)
+        mids = 0.5 * (self.mesh_x[:-1] + self.mesh_x[1:])
+        span_of_elem = np.clip(np.searchsorted(edges, mids) - 1, 0, nspan - 1)
+        self._elem_ei = np.array(ei)[span_of_elem]
+
+        k_all = np.zeros((2 * nn, 2 * nn))
+        for e, (h, eie) in enumerate(zip(self._elem_len, self._elem_ei, strict=True)):
+            ke = (eie / h**3) * np.array(
+                [
+                    [12, 6 * h, -12, 6 * h],
+                    [6 * h, 4 * h * h, -6 * h, 2 * h * h],
+                    [-12, -6 * h, 12, -6 * h],
+                    [6 * h, 2 * h * h, -6 * h, 4 * h * h],
+                ]
+            )
+            idx = np.arange(2 * e, 2 * e + 4)
+            k_all[np.ix_(idx, idx)] += ke
+        self._k_all = k_all
+        self._support_nodes = np.array([int(np.argmin(np.abs(self.mesh_x - s))) for s in supports])
+        fixed = 2 * self._support_nodes
+        free = np.setdiff1d(np.arange(2 * nn), fixed)
+        self._free = free
+        k_ff = k_all[np.ix_(free, free)]
+        try:
+            self._kinv = linalg.inv(k_ff)
+        except linalg.LinAlgError as exc:  # pragma: no cover - guarded by the support check above
+            msg = "the beam is geometrically unstable; add a support"
+            raise ModelError(msg) from exc
+        # Embed the inverse in all DOFs (zero rows/cols at the fixed ones).
+        kinv_all = np.zeros((2 * nn, 2 * nn))
+        kinv_all[np.ix_(free, free)] = self._kinv
+        self._kinv_all = kinv_all
+        self._dof_nodes = np.array([int(np.argmin(np.abs(self.mesh_x - x))) for x in self.dof_positions])
+        w_dofs = 2 * self._dof_nodes
+        self.flexibility: FloatArray = kinv_all[np.ix_(w_dofs, w_dofs)]
+        self.stiffness: FloatArray = linalg.inv(self.flexibility)
+        self.stiffness = 0.5 * (self.stiffness + self.stiffness.T)
+
+        # Each effect as a functional c·D (D: all mesh DOFs) plus a local term.
+        self._effect_rows = np.zeros((len(self.effects), 2 * nn))
+        self._effect_elem = np.full(len(self.effects), -1)
+        self._effect_xi = np.zeros(len(self.effects))
+        self._reaction_dof = np.full(len(self.effects), -1)
+        for k, eff in enumerate(self.effects):
+            if eff.kind == "reaction":
+                node = int(np.argmin(np.abs(self.mesh_x - eff.position)))
+                if not np.any(self._support_nodes == node) or abs(self.mesh_x[node] - eff.position) > tol:
+                    msg = f"section {eff.name}: found a reaction at x = {eff.position:g}; expected a support position"
+                    raise ModelError(msg)
+                self._effect_rows[k] = -k_all[2 * node]
+                self._reaction_dof[k] = 2 * node
+                continue
+            e, xi = self._locate(np.array([eff.position]))
+            e0, xi0 = int(e[0]), float(xi[0])
+            h = self._elem_len[e0]
+            self._effect_elem[k] = e0
+            self._effect_xi[k] = xi0
+            if eff.kind == "deflection":
+                vals = _hermite(np.array([xi0]), h)[0]
+            elif eff.kind == "moment":
+                vals = -self._elem_ei[e0] * _hermite_dd(np.array([xi0]), h)[0]
+            else:  # shear V = dM/dx = -EI w'''
+                vals = -self._elem_ei[e0] * _hermite_ddd(h)
+            self._effect_rows[k, 2 * e0 : 2 * e0 + 4] = vals
+
+    # ------------------------------------------------------------------ geometry
+    def _locate(self, x: FloatArray) -> tuple[np.ndarray, FloatArray]:
+        """Element index and local coordinate ξ ∈ [0, 1] of positions on the beam."""
+        e = np.clip(np.searchsorted(self.mesh_x, x, side="right") - 1, 0, self._elem_len.size - 1)
+        xi = (x - self.mesh_x[e]) / self._elem_len[e]
+        return e, np.clip(xi, 0.0, 1.0)
+
+    def _load_vectors(self, x: FloatArray) -> tuple[FloatArray, np.ndarray, FloatArray, FloatArray]:
+        """Consistent nodal load vectors (len(x), all DOFs) of unit loads; zero off the beam."""
+        x = np.asarray(x, dtype=float).ravel()
+        tol = _MERGE_TOL * self.length
+        on = (x >= -tol) & (x <= self.length + tol)
+        e, xi = self._locate(np.clip(x, 0.0, self.length))
+        f = np.zeros((x.size, 2 * self.mesh_x.size))
+        vals = _hermite(xi, self._elem_len[e])
+        rows = np.arange(x.size)[:, None]
+        cols = 2 * e[:, None] + np.arange(4)[None, :]
+        f[rows, cols] = vals * on[:, None]
+        return f, e, xi, on
+
+    # --------------------------------------------------------------- influence
+    def nodal_deflections(self, x: FloatArray) -> FloatArray:
+        """g(x): deflections of the mass DOFs under a unit load at each x, (len(x), n)."""
+        f, *_ = self._load_vectors(x)
+        d = f @ self._kinv_all
+        return d[:, 2 * self._dof_nodes]
+
+    def contact_operators(self, positions: FloatArray, tracks: np.ndarray | None = None) -> tuple[FloatArray, FloatArray]:
+        """Q (..., c, n) = K g(x) and H (..., c, c) = δ(xᵢ, xⱼ) − g(xᵢ)ᵀ K g(xⱼ)."""
+        pos = np.asarray(positions, dtype=float)
+        shape = pos.shape
+        c = shape[-1] if pos.ndim else 1
+        flat = pos.reshape(-1)
+        f, e, xi, on = self._load_vectors(flat)
+        d = f @ self._kinv_all
+        g = d[:, 2 * self._dof_nodes]
+        q = g @ self.stiffness
+        # δ(xi, xj) over contact pairs of the same time step.
+        f3 = f.reshape(-1, c, f.shape[1])
+        d3 = d.reshape(-1, c, d.shape[1])
+        delta = np.einsum("sik,sjk->sij", d3, f3)
+        e3, xi3, on3 = e.reshape(-1, c), xi.reshape(-1, c), on.reshape(-1, c)
+        same = (e3[:, :, None] == e3[:, None, :]) & on3[:, :, None] & on3[:, None, :]
+        if np.any(same):
+            h = self._elem_len[e3]
+            local = _fixed_fixed_deflection(
+                xi3[:, :, None], xi3[:, None, :], h[:, :, None], self._elem_ei[e3][:, :, None]
+            )
+            delta = delta + np.where(same, local, 0.0)
+        g3 = g.reshape(-1, c, g.shape[1])
+        q3 = q.reshape(-1, c, q.shape[1])
+        hmat = delta - np.einsum("sik,sjk->sij", q3, g3)
+        return q.reshape(*shape, -1), hmat.reshape(*shape, c)
+
+    def static_influence(self, x: FloatArray) -> FloatArray:
+        """e(x): every effect under a unit load at each x, (len(x), k)."""
+        x = np.asarray(x, dtype=float).ravel()
+        f, e, xi, on = self._load_vectors(x)
+        d = f @ self._kinv_all
+        out = d @ self._effect_rows.T
+        for k, eff in enumerate(self.effects):
+            if eff.kind == "reaction":
+                out[:, k] += f[:, self._reaction_dof[k]]
+                continue
+            ek = self._effect_elem[k]
+            same = (e == ek) & on
+            if not np.any(same):
+                continue
+            h, eie, xp = self._elem_len[ek], self._elem_ei[ek], self._effect_xi[k]
+            if eff.kind == "deflection":
+                loc = _fixed_fixed_deflection(np.full(x.size, xp), xi, h, eie)
+            elif eff.kind == "moment":
+                loc = _fixed_fixed_moment(xp, xi, h)
+            else:
+                loc = _fixed_fixed_shear(xp, xi, h)
+            out[:, k] += np.where(same, loc, 0.0)
+        return out
+
+    def effect_operators(
+        self, positions: FloatArray, tracks: np.ndarray | None = None
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """A (k, n), B (..., k, c) and e (..., k, c) with E = A y + B P and E_static = e P_st.
+
+        With nodal forces f = K y − Qᵀ P on the massless beam,
+        E = e_nᵀ f + e(x)·P, so A = e_nᵀ K and B = e(x) − e_nᵀ Q(x)ᵀ.
+        """
+        pos = np.asarray(positions, dtype=float)
+        shape = pos.shape
+        e_nodes = self.static_influence(self.dof_positions)  # (n, k)
+        amat = e_nodes.T @ self.stiffness
+        flat = pos.reshape(-1)
+        e_x = self.static_influence(flat)  # (S·c, k)
+        q, _ = self.contact_operators(flat.reshape(-1, 1))
+        q = q.reshape(flat.size, -1)
+        b = e_x - q @ e_nodes
+        c = shape[-1] if pos.ndim else 1
+        b = np.moveaxis(b.reshape(-1, c, b.shape[1]), 1, 2).reshape(*shape[:-1], -1, c)
+        e_x = np.moveaxis(e_x.reshape(-1, c, e_x.shape[1]), 1, 2).reshape(*shape[:-1], -1, c)
+        return amat, b, e_x
+
+    # ----------------------------------------------------------------- dynamics
+    def natural_modes(self) -> tuple[FloatArray, FloatArray]:
+        """Natural periods T_n (ascending order of mode, descending T) and mass-normalised modes (n, modes)."""
+        omega2, modes = linalg.eigh(self.stiffness, np.diag(self.masses))
+        return 2 * np.pi / np.sqrt(omega2), modes
+
+
+def _hermite(xi: FloatArray, h: FloatArray | float) -> FloatArray:
+    """Cubic Hermite shape functions (w_a, θ_a, w_b, θ_b) at ξ, (len(ξ), 4)."""
+    xi = np.asarray(xi, dtype=float)
+    h = np.broadcast_to(np.asarray(h, dtype=float), xi.shape)
+    x2, x3 = xi * xi, xi * xi * xi
+    return np.stack([1 - 3 * x2 + 2 * x3, h * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, h * (x3 - x2)], axis=-1)
+
+
+def _hermite_dd(xi: FloatArray, h: float) -> FloatArray:
+    """Second x-derivatives of the Hermite shape functions, (len(ξ), 4)."""
+    xi = np.asarray(xi, dtype=float)
+    return np.stack([(-6 + 12 * xi) / h**2, (-4 + 6 * xi) / h, (6 - 12 * xi) / h**2, (-2 + 6 * xi) / h], axis=-1)
+
+
+def _hermite_ddd(h: float) -> FloatArray:
+    """Third x-derivatives of the Hermite shape functions (constant in the element)."""
+    return np.array([12 / h**3, 6 / h**2, -12 / h**3, 6 / h**2])
+
+
+def _fixed_fixed_deflection(xp: FloatArray, xa: FloatArray, h: FloatArray, ei: FloatArray) -> FloatArray:
+    """Deflection at ξ_p of a fixed-fixed element under a unit load at ξ_a."""
+    xp, xa = np.broadcast_arrays(np.asarray(xp, float), np.asarray(xa, float))
+    left = xp <= xa
+    a = np.where(left, xa, 1 - xa)
+    x = np.where(left, xp, 1 - xp)
+    b = 1 - a
+    return h**3 * b * b * x * x * (3 * a - x * (3 * a + b)) / (6 * ei)
+
+
+def _fixed_fixed_moment(xp: float, xa: FloatArray, h: float) -> FloatArray:
+    """Sagging moment at ξ_p of a fixed-fixed element under a unit load at ξ_a."""
+    a, b = xa, 1 - xa
+    ra = b * b * (3 * a + b)
+    return h * (-a * b * b + ra * xp - np.maximum(xp - a, 0.0))
+
+
+def _fixed_fixed_shear(xp: float, xa: FloatArray, h: float) -> FloatArray:
+    """Shear (dM/dx) at ξ_p of a fixed-fixed element under a unit load at ξ_a (left of the load +)."""
+    a, b = xa, 1 - xa
+    ra = b * b * (3 * a + b)
+    return ra - (xp > a).astype(float)
+
+
+def continuous_beam_periods(beam: ContinuousBeam, modes: int = 4, panels_per_span: int = 40) -> FloatArray:
+    """Periods of the distributed-mass beam, from a fine lumped model (converged to about 1e-5)."""
+    total = sum(beam.span_lengths)
+    nspan = len(beam.span_lengths)
+    panels = tuple(max(4, round(panels_per_span * nspan * s / total)) for s in beam.span_lengths)
+    fine = ContinuousBeam(
+        beam.span_lengths,
+        panels,
+        beam.flexural_rigidity,
+        beam.mass_per_length,
+        beam.free_left,
+        beam.free_right,
+        sections=beam.sections,
+    )
+    periods, _ = fine.model().natural_modes()
+    return periods[:modes]

@@ -1,0 +1,27 @@
+"""The one error hierarchy of studytool."""
+
+from __future__ import annotations
+
+
+class StudytoolError(Exception):
+    """Base of every error studytool raises on purpose."""
+
+
+class ModelError(StudytoolError, ValueError):
+    """A bridge or vehicle definition that cannot be built (states value and fix)."""
+
+
+class SolverError(StudytoolError, RuntimeError):
+    """A time integration that cannot run or that diverged (names the limit and the step)."""
+
+
+class StudySheetError(StudytoolError, ValueError):
+    """Problems found in a study workbook; ``problems`` lists ``Sheet!Cell: ...`` lines."""
+
+    def __init__(self, problems: list[str]) -> None:
+        self.problems = list(problems)
+        super().__init__("\n".join(self.problems))
+
+
+class ReportError(StudytoolError):
+    """A report that cannot be built from the result store."""

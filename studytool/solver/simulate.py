@@ -1,0 +1,301 @@
+"""One crossing: geometry before the loop, the compiled Newmark loop, responses after it.
+
+Positions are exact: at step s the leading contact is at ``x = s·ℓ_b/N``
+(ℓ_b the bridge length, N the steps over the leading contact's crossing) and
+every other contact at its offset behind. The run starts when the leading
+contact enters and ends at the first step at which the last contact is at or
+past the far end, optionally followed by free vibration. A contact exactly on
+a support counts as on the bridge and loads that support directly (so R1 is
+P at entry and the end reaction is P as the last axle reaches the abutment).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import linalg
+
+from studytool.bridges.base import BridgeModel, FloatArray
+from studytool.errors import ModelError, SolverError
+from studytool.solver import newmark
+from studytool.solver.results import CrossingResult
+from studytool.vehicles.base import VehicleSystem
+
+Profile = Callable[[FloatArray], FloatArray] | tuple[FloatArray, FloatArray] | None
+
+_GAMMA = 0.5
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Integration settings.
+
+    steps: N over the leading contact's crossing of the bridge (the seed's way),
+    or None to choose Δt = T_min / steps_per_period from the shortest period of
+    the coupled system; newmark_beta β (1/6 linear acceleration, the seed; 1/4
+    average acceleration, unconditionally stable, the default); damping_ratio
+    c/c_cr in the fundamental mode with damping_model "mass" (C = 2ζω₁M, the
+    seed's) or "rayleigh" (ζ in modes 1 and 2); friction_rule "exact" or "seed";
+    sampling: maxima over every k-th step (the seed: N/100); free_vibration:
+    time after the last contact leaves, in fundamental periods T_b.
+    """
+
+    steps: int | None = 600
+    newmark_beta: float = 0.25
+    damping_ratio: float = 0.0
+    damping_model: str = "mass"
+    friction_rule: str = "exact"
+    sampling: int = 1
+    free_vibration: float = 0.0
+    steps_per_period: int = 20
+
+    def __post_init__(self) -> None:
+        if self.steps is not None and (int(self.steps) != self.steps or self.steps < 2):
+            msg = f"steps N: found {self.steps}; expected a whole number of steps, 2 or more (or None for automatic)"
+            raise ModelError(msg)
+        if not 0 < self.newmark_beta <= 0.5:
+            msg = f"newmark_beta β: found {self.newmark_beta}; expected 0 < β ≤ 1/2 (1/6 the seed, 1/4 default)"
+            raise ModelError(msg)
+        if not 0 <= self.damping_ratio < 1:
+            msg = f"damping_ratio c/c_cr: found {self.damping_ratio}; expected 0 ≤ c/c_cr < 1"
+            raise ModelError(msg)
+        if self.damping_model not in ("mass", "rayleigh"):
+            msg = f"damping_model: found {self.damping_model!r}; expected 'mass' or 'rayleigh'"
+            raise ModelError(msg)
+        if self.friction_rule not in ("exact", "seed"):
+            msg = f"friction_rule: found {self.friction_rule!r}; expected 'exact' or 'seed'"
+            raise ModelError(msg)
+        if int(self.sampling) != self.sampling or self.sampling < 1:
+            msg = f"sampling: found {self.sampling}; expected a whole number of steps, 1 or more"
+            raise ModelError(msg)
+        if not self.free_vibration >= 0:
+            msg = f"free_vibration: found {self.free_vibration}; expected 0 or more fundamental periods"
+            raise ModelError(msg)
+        if int(self.steps_per_period) != self.steps_per_period or self.steps_per_period < 4:
+            msg = f"steps_per_period: found {self.steps_per_period}; expected a whole number, 4 or more"
+            raise ModelError(msg)
+
+
+@dataclass(frozen=True, eq=False)
+class BridgeDynamics:
+    """Matrices of the bridge model with its damping: M (diag), C, K, periods."""
+
+    masses: FloatArray
+    damping: FloatArray
+    stiffness: FloatArray
+    periods: FloatArray
+    modes: FloatArray = field(repr=False)
+
+    @classmethod
+    def build(cls, model: BridgeModel, settings: Settings) -> BridgeDynamics:
+        m = np.asarray(model.masses, dtype=float)
+        k = np.asarray(model.stiffness, dtype=float)
+        omega2, modes = linalg.eigh(k, np.diag(m))
+        omega = np.sqrt(omega2)
+        zeta = settings.damping_ratio
+        if settings.damping_model == "mass" or omega.size < 2:
+            c = 2 * zeta * omega[0] * np.diag(m)
+        else:
+            w1, w2 = omega[0], omega[1]
+            c = (2 * zeta * w1 * w2 / (w1 + w2)) * np.diag(m) + (2 * zeta / (w1 + w2)) * k
+        return cls(m, c, k, 2 * np.pi / omega, modes)
+
+
+def _profile_values(profile: Profile, x: FloatArray) -> FloatArray:
+    """Road profile d(x) [length, up +] at positions x; zero if none."""
+    if profile is None:
+        return np.zeros_like(x)
+    if callable(profile):
+        d = np.asarray(profile(x), dtype=float)
+        if d.shape != x.shape or not np.all(np.isfinite(d)):
+            msg = "road profile: the function must return finite values of the shape of its argument"
+            raise ModelError(msg)
+        return d
+    xs, ds = (np.asarray(v, dtype=float) for v in profile)
+    if xs.ndim != 1 or xs.shape != ds.shape or xs.size < 2 or np.any(np.diff(xs) <= 0):
+        msg = "road profile table: expected two equal-length columns, x increasing, at least two rows"
+        raise ModelError(msg)
+    return np.interp(x, xs, ds)
+
+
+def _shortest_period_bound(dyn: BridgeDynamics, veh: VehicleSystem) -> float:
+    """A lower bound of the coupled system's shortest period (Weyl: λ_max(A+B) ≤ λ_max(A) + λ_max(B))."""
+    lam_b = float((2 * np.pi / dyn.periods.min()) ** 2)
+    mv_min = float(linalg.eigvalsh(veh.mass).min())
+    kc = np.maximum(veh.tire_stiffness, 0.0)
+    lam_c = float(np.sum(kc * (1 / dyn.masses.min() + 1 / mv_min)))
+    kv = veh.stiffness
+    lam_v = float(linalg.eigvalsh(kv, veh.mass).max()) if np.any(kv) else 0.0
+    return 2 * np.pi / math.sqrt(lam_b + lam_c + lam_v)
+
+
+def _coupled_shortest_period(
+    dyn: BridgeDynamics, veh: VehicleSystem, q_all: FloatArray, h_all: FloatArray
+) -> tuple[float, int]:
+    """Shortest period of the coupled system at sampled steps, and the step where it is shortest."""
+    steps = np.unique(np.linspace(0, q_all.shape[0] - 1, 41).astype(int))
+    best, where = math.inf, 0
+    mass = linalg.block_diag(np.diag(dyn.masses), veh.mass)
+    for s in steps:
+        qm, hd = q_all[s], np.diagonal(h_all[s])
+        k_eff = veh.tire_stiffness / (1 + veh.tire_stiffness * hd)
+        top = np.hstack([dyn.stiffness + qm.T @ (k_eff[:, None] * qm), -qm.T @ (k_eff[:, None] * veh.contact_map)])
+        bottom = np.hstack(
+            [-veh.contact_map.T @ (k_eff[:, None] * qm), veh.stiffness + veh.contact_map.T @ (k_eff[:, None] * veh.contact_map)]
+        )
+        kc = np.vstack([top, bottom])
+        lam = float(linalg.eigvalsh(kc, mass).max())
+        period = 2 * np.pi / math.sqrt(lam) if lam > 0 else math.inf
+        if period < best:
+            best, where = period, int(s)
+    return best, where
+
+
+def stability_limit(beta: float) -> float:
+    """Largest Δt/T for which Newmark (γ = 1/2) is stable: √(1/(1/4 − β))/(2π); inf for β ≥ 1/4."""
+    if beta >= 0.25:
+        return math.inf
+    return 1.0 / math.sqrt(0.25 - beta) / (2 * np.pi)
+
+
+def simulate_crossing(
+    model: BridgeModel,
+    vehicle: VehicleSystem,
+    speed: float,
+    settings: Settings | None = None,
+    profile: Profile = None,
+) -> CrossingResult:
+    """Integrate one crossing at constant ``speed`` [length/time]; see the module docstring."""
+    settings = settings or Settings()
+    if not (speed > 0 and math.isfinite(speed)):
+        msg = f"speed V: found {speed}; expected a positive speed"
+        raise ModelError(msg)
+    dyn = BridgeDynamics.build(model, settings)
+    length = float(model.length)
+    beta = settings.newmark_beta
+    t_bound = _shortest_period_bound(dyn, vehicle)
+    if settings.steps is None:
+        dt_target = t_bound / settings.steps_per_period
+        n_cross = max(2, math.ceil(length / (speed * dt_target)))
+    else:
+        n_cross = int(settings.steps)
+    dx = length / n_cross
+    dt = dx / speed
+    tail = vehicle.total_length
+    n_total = n_cross + math.ceil(n_cross * tail / length - 1e-9)
+    n_total += math.ceil(settings.free_vibration * dyn.periods[0] / dt - 1e-9)
+
+    s_idx = np.arange(n_total + 1)
+    front = s_idx * dx
+    positions = front[:, None] - vehicle.offsets[None, :]
+    tracks = vehicle.tracks
+    q_all, h_all = model.contact_operators(positions, tracks)
+    q_all = np.ascontiguousarray(q_all, dtype=float)
+    h_all = np.ascontiguousarray(h_all, dtype=float)
+
+    limit = stability_limit(beta)
+    if dt > limit * t_bound:
+        t_min, at = _coupled_shortest_period(dyn, vehicle, q_all, h_all)
+        if dt > limit * t_min:
+            msg = (
+                f"time step Δt = {dt:.4g} is beyond the stability limit of Newmark's method with β = {beta:.4g}: "
+                f"Δt/T must stay below {limit:.3f}, and the shortest period of the coupled system is "
+                f"T = {t_min:.4g} (at step {at}), so Δt/T = {dt / t_min:.3f}; "
+                f"use at least {math.ceil(length / (speed * limit * t_min))} steps, or β = 1/4"
+            )
+            raise SolverError(msg)
+
+    d_all = np.ascontiguousarray(_profile_values(profile, positions))
+    ib = 1.0 / (beta * dt * dt)
+    ig = _GAMMA / (beta * dt)
+    keff = dyn.stiffness + np.diag(dyn.masses) * ib + dyn.damping * ig
+    keff_inv = linalg.inv(keff)
+    kveff = vehicle.stiffness + vehicle.mass * ib + vehicle.damping * ig
+    kveff_inv = linalg.inv(kveff)
+
+    # Initial state of the contacts (Art. 9.3, 13).
+    kt, ks, flim = vehicle.tire_stiffness, vehicle.suspension_stiffness, vehicle.friction_limit
+    s0, f0 = vehicle.initial_spring_force, vehicle.initial_friction
+    finite_ks = np.isfinite(ks)
+    us0 = np.where(finite_ks, (s0 - f0) / np.where(finite_ks, ks, 1.0), 0.0)
+    u0 = s0 / kt + us0
+    with np.errstate(invalid="ignore"):
+        uu0 = np.where(np.isfinite(flim), u0 + (flim - f0) / kt, np.inf)
+        ul0 = np.where(np.isfinite(flim), u0 - (flim + f0) / kt, -np.inf)
+    law = np.full(vehicle.contacts, newmark.LAW_SEED if settings.friction_rule == "seed" else newmark.LAW_EXACT)
+    target = u0 - d_all[0]
+    if np.allclose(vehicle.contact_map, np.eye(vehicle.contacts)):
+        q0 = target.copy()
+    else:
+        q0 = linalg.lstsq(vehicle.contact_map, target)[0]
+    nb = dyn.masses.size
+    scale = float(np.abs(vehicle.static_loads).sum() * np.abs(np.linalg.inv(dyn.stiffness)).max())
+    y, v, a, _q, p, s_hist, u_hist, mode, status, stopped = newmark.integrate(
+        dt,
+        beta,
+        _GAMMA,
+        dyn.masses,
+        np.ascontiguousarray(dyn.damping),
+        np.ascontiguousarray(dyn.stiffness),
+        np.ascontiguousarray(keff_inv),
+        np.ascontiguousarray(vehicle.mass, dtype=float),
+        np.ascontiguousarray(vehicle.damping, dtype=float),
+        np.ascontiguousarray(vehicle.stiffness, dtype=float),
+        np.ascontiguousarray(kveff_inv),
+        np.ascontiguousarray(vehicle.contact_map, dtype=float),
+        q_all,
+        h_all,
+        d_all,
+        np.ascontiguousarray(vehicle.unsprung_masses, dtype=float),
+        np.ascontiguousarray(vehicle.static_loads, dtype=float),
+        np.ascontiguousarray(kt, dtype=float),
+        np.ascontiguousarray(ks, dtype=float),
+        np.ascontiguousarray(flim, dtype=float),
+        np.ascontiguousarray(vehicle.contact_damping, dtype=float),
+        law.astype(np.int64),
+        np.zeros(nb),
+        np.zeros(nb),
+        np.ascontiguousarray(q0, dtype=float),
+        np.ascontiguousarray(vehicle.initial_velocity, dtype=float),
+        np.ascontiguousarray(s0, dtype=float),
+        np.ascontiguousarray(us0, dtype=float),
+        np.ascontiguousarray(uu0, dtype=float),
+        np.ascontiguousarray(ul0, dtype=float),
+        1e6 * scale,
+    )
+    if status != newmark.STATUS_OK:
+        msg = (
+            f"the integration diverged at step {stopped} of {n_total} (Δt = {dt:.4g}, β = {beta:.4g}): "
+            f"deflections passed 10⁶ times the static scale; use more steps or β = 1/4"
+        )
+        raise SolverError(msg)
+
+    amat, bmat, emat = model.effect_operators(positions, tracks)
+    dynamic = y @ amat.T + np.einsum("skc,sc->sk", bmat, p)
+    static = np.einsum("skc,c->sk", emat, vehicle.static_loads)
+    return CrossingResult(
+        effects=tuple(model.effects),
+        time=s_idx * dt,
+        front_position=front,
+        bridge_length=length,
+        steps=n_cross,
+        time_step=dt,
+        speed=speed,
+        sampling=settings.sampling,
+        dynamic=dynamic,
+        static=static,
+        interaction=p,
+        static_loads=np.asarray(vehicle.static_loads, dtype=float),
+        spring_force=s_hist,
+        shortening=u_hist,
+        slip=mode,
+        nodal_deflection=y,
+        nodal_velocity=v,
+        nodal_acceleration=a,
+        periods=dyn.periods,
+        masses=dyn.masses,
+        stiffness=dyn.stiffness,
+    )

@@ -1,0 +1,6 @@
+"""Test configuration: cap BLAS threads (tiny dense solves thrash under threaded BLAS)."""
+
+import os
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
