@@ -29,9 +29,11 @@ STATUS_DIVERGED = 1
 def _law_coefficients(law, mode, kt, ks, flim, us, s_prev, u_prev):  # type: ignore[no-untyped-def]
     """Affine contact law S = c + k·u of one contact in the given mode."""
     kts = kt if np.isinf(ks) else kt * ks / (kt + ks)
-    if law == LAW_EXACT:
-        if flim == 0.0:
+    if flim == 0.0:  # μ = 0: tires and suspension always in series
+        if law == LAW_EXACT:
             return 0.0, kts
+        return s_prev - kts * u_prev, kts
+    if law == LAW_EXACT:
         if mode == 0:
             return -kt * us, kt
         return mode * flim * kt / (kt + ks), kts
