@@ -278,3 +278,84 @@ GROUPS: tuple[tuple[str, Callable[[], Iterator[Check]]], ...] = (
 def run_all() -> list[Check]:
     """Every check, in the order of ``GROUPS``."""
     return [c for _, group in GROUPS for c in group()]
+
+
+MARKDOWN_HEAD = """# Verification
+
+What the solver reproduces of the seeds, how close, and the command that shows it.
+This file is written by `studytool verify --markdown docs/verification.md`
+(`make verify` prints the same checks); `tests/validation/` asserts every one of them,
+and further closed-form checks (moving force against the modal series, convergence
+order, energy conservation, the quasi-static limit, the continuum's periods from an
+independent consistent-mass model).
+
+Settings of the seed throughout: β = 1/6, γ = 1/2, N steps over the front axle's
+crossing, maxima over every (N/100)-th step (Art. 17), the seed's four-case friction
+rule (Art. 9.2), 7 masses unless the table says otherwise.
+
+## Summary
+
+| group | checks | passed | largest deviation / tolerance |
+|---|---:|---:|---:|
+"""
+
+MARKDOWN_NOTES = """
+## Where the seed and this implementation differ
+
+- **Table 7, continuous beam, T2** (and Table 3's T2/Tb): the continuum's second
+  period is 0.3296·√(ρL⁴/EI) by two independent methods (a 40-panel-per-span
+  lumped model with exact flexibility, and a consistent-mass Hermite model that
+  converges from the other side, agreeing to 1e-7); the seed prints 0.329 and
+  0.654, about 0.0006 and 0.0013 low. The check allows ±0.001 and says so.
+- **Table 5, multi-axle entries**: 29 of 36 maxima are reproduced to the printed
+  digit on the integration grid (N = 600 over the front axle's crossing). The
+  two-axle M4 and R4 entries repeat M1 and R1 in the seed (the notes give R4 =
+  0.7737 on the grid); two-axle Mc, R1 and three-axle Mc, M4, R1, R4 differ from the
+  printed digit by up to 0.12 % (three-axle R4: 0.6842 against 0.6834). No reading
+  of the grid, the loads W/9, 4W/9, 4W/9 or the derived loads of Table 4, or the
+  sampling reproduces all of them; these entries are checked to 0.2 %.
+- **Table 2, R2 at α = 0.15** contradicts Table 6 for the same case (1.028 and
+  1.031 against 1.123); it is compared with Table 6's value.
+- **Appendix B** is run from the bridge entering (not restarted from the printed
+  step 29), with the seed's four-case friction rule; the exact return mapping of
+  the slider differs there by about 1 % because it engages the suspension within
+  the step rather than at its end.
+
+## Every check
+
+"""
+
+
+def to_markdown(checks: list[Check]) -> str:
+    """The verification report: summary per group, notes, and one row per check."""
+    groups: dict[str, list[Check]] = {}
+    for c in checks:
+        groups.setdefault(c.group.split(",")[0], []).append(c)
+    lines = [MARKDOWN_HEAD.rstrip("\n")]
+    for name, items in groups.items():
+        worst = max(abs(c.deviation) / c.tolerance for c in items)
+        lines.append(f"| {name} | {len(items)} | {sum(c.passed for c in items)} | {worst:.2f} |")
+    lines.append(MARKDOWN_NOTES.rstrip("\n"))
+    lines.append("")
+    lines.append("| | table | quantity | reference | studytool | tolerance | note |")
+    lines.append("|---|---|---|---:|---:|---:|---|")
+    for c in checks:
+        status = "pass" if c.passed else "**FAIL**"
+        lines.append(
+            f"| {status} | {c.group} | {c.quantity} | {c.reference:.5g} | {c.value:.5g} | ±{c.tolerance:.2g} | {c.note} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def write_markdown(path, checks: list[Check]) -> None:  # type: ignore[no-untyped-def]
+    """Write ``to_markdown`` atomically."""
+    import os
+    import tempfile
+    from pathlib import Path
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    with os.fdopen(fd, "w", encoding="utf-8") as fh:
+        fh.write(to_markdown(checks))
+    os.replace(tmp, path)
