@@ -19,16 +19,14 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-import numpy as np
-from scipy import linalg
 
 from studytool.bridges.base import BridgeModel
 from studytool.bridges.beam import BeamModel, ContinuousBeam
 from studytool.errors import ModelError
 from studytool.solver.results import CrossingResult
-from studytool.solver.simulate import Profile, Settings, simulate_crossing
+from studytool.solver.simulate import Profile, Settings, modal_analysis, simulate_crossing
 from studytool.vehicles.base import VehicleSystem, convoy
-from studytool.vehicles.highway import AxleStart, HighwayVehicle
+from studytool.vehicles.highway import AxleStart, HighwayVehicle, static_axle_loads
 from studytool.vehicles.suspension import Suspension
 
 STANDARD_GRAVITY = 9.80665  # m/s²; any consistent value gives the same dimensionless results
@@ -117,20 +115,13 @@ class SeedLoading:
         self, weight: float, reference_span: float, fundamental_frequency: float, gravity: float
     ) -> HighwayVehicle:
         """The physical load unit of weight W for a bridge of span L and frequency f_b."""
-        geometry = HighwayVehicle(
-            weight,
-            tuple(Suspension(1.0) for _ in self.axles),
-            tuple(s * reference_span for s in self.spacing_ratios),
-            self.tractor_weight,
-            self.trailer_weight,
-            tuple(self.axle_weights),
-            self.tractor_index,
-            self.trailer_index,
-            self.a1,
-            self.a3,
-            self.a5,
-        )
-        p_st = geometry.static_loads()
+        if len(self.spacing_ratios) != len(self.axles) - 1:
+            msg = f"axle spacing ratios: found {len(self.spacing_ratios)} for {len(self.axles)} axles; expected {len(self.axles) - 1}"
+            raise ModelError(msg)
+        p_st = static_axle_loads(
+            weight, len(self.axles), self.tractor_weight, self.trailer_weight, tuple(self.axle_weights),
+            self.a1, self.a3, self.a5,
+        )  # fmt: skip
         suspensions = []
         for i, (ax, p) in enumerate(zip(self.axles, p_st, strict=True)):
             for name, ratio in (("f_t/f_b", ax.tire_frequency_ratio), ("f_ts/f_b", ax.series_frequency_ratio)):
@@ -146,7 +137,7 @@ class SeedLoading:
         return HighwayVehicle(
             weight,
             tuple(suspensions),
-            geometry.axle_spacings,
+            tuple(r * reference_span for r in self.spacing_ratios),
             self.tractor_weight,
             self.trailer_weight,
             tuple(self.axle_weights),
@@ -175,8 +166,8 @@ def reference_values(model: BridgeModel, gravity: float) -> tuple[float, float, 
     else:
         span = float(getattr(model, "reference_span", model.length))
         weight = float(getattr(model, "reference_mass", sum(model.masses))) * gravity
-    omega2 = linalg.eigvalsh(model.stiffness, np.diag(model.masses))
-    return span, weight, 2 * math.pi / math.sqrt(omega2[0])
+    omega, _ = modal_analysis(model)
+    return span, weight, 2 * math.pi / float(omega[0])
 
 
 def simulate(

@@ -53,6 +53,12 @@ class BridgeModel(Protocol):
     stiffness: FloatArray
     effects: tuple[Effect, ...]
 
+    def operators(
+        self, positions: FloatArray, tracks: NDArray[np.int64]
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+        """``Q``, ``H``, ``A``, ``B`` and ``e`` together (one pass over the positions)."""
+        ...
+
     def contact_operators(
         self, positions: FloatArray, tracks: NDArray[np.int64]
     ) -> tuple[FloatArray, FloatArray]:

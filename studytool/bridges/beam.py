@@ -18,6 +18,7 @@ computes it (Art. 7). Units are any consistent set.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 import numpy as np
 from scipy import linalg
 
@@ -161,8 +162,13 @@ class ContinuousBeam:
         return tuple(float(x) for x in edges[keep])
 
     def model(self) -> BeamModel:
-        """Build (once per call) the numeric lumped-mass model."""
-        return BeamModel(self)
+        """The numeric lumped-mass model (built once per distinct beam and reused)."""
+        return _build_model(self)
+
+
+@lru_cache(maxsize=64)
+def _build_model(beam: ContinuousBeam) -> BeamModel:
+    return BeamModel(beam)
 
 
 class BeamModel:
@@ -284,6 +290,8 @@ class BeamModel:
             else:  # shear V = dM/dx = -EI w'''
                 vals = -self._elem_ei[e0] * _hermite_ddd(h)
             self._effect_rows[k, 2 * e0 : 2 * e0 + 4] = vals
+        self._node_influence = self.static_influence(self.dof_positions)  # (n, k)
+        self._amat = self._node_influence.T @ self.stiffness
 
     # ------------------------------------------------------------------ geometry
     def _locate(self, x: FloatArray) -> tuple[np.ndarray, FloatArray]:
@@ -312,8 +320,14 @@ class BeamModel:
         d = f @ self._kinv_all
         return d[:, 2 * self._dof_nodes]
 
-    def contact_operators(self, positions: FloatArray, tracks: np.ndarray | None = None) -> tuple[FloatArray, FloatArray]:
-        """Q (..., c, n) = K g(x) and H (..., c, c) = δ(xᵢ, xⱼ) − g(xᵢ)ᵀ K g(xⱼ)."""
+    def operators(
+        self, positions: FloatArray, tracks: np.ndarray | None = None
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+        """Q (..., c, n), H (..., c, c), A (k, n), B (..., k, c) and e (..., k, c) in one pass.
+
+        Q = K g(x); H = δ(xᵢ, xⱼ) − g(xᵢ)ᵀ K g(xⱼ); with nodal forces f = K y − Qᵀ P
+        on the massless beam, E = e_nᵀ f + e(x)·P, so A = e_nᵀ K and B = e(x) − e_nᵀ Q(x)ᵀ.
+        """
         pos = np.asarray(positions, dtype=float)
         shape = pos.shape
         c = shape[-1] if pos.ndim else 1
@@ -337,13 +351,30 @@ class BeamModel:
         g3 = g.reshape(-1, c, g.shape[1])
         q3 = q.reshape(-1, c, q.shape[1])
         hmat = delta - np.einsum("sik,sjk->sij", q3, g3)
-        return q.reshape(*shape, -1), hmat.reshape(*shape, c)
+        e_x = self._influence(f, d, e, xi, on)
+        b = e_x - q @ self._node_influence
+        b = np.moveaxis(b.reshape(-1, c, b.shape[1]), 1, 2).reshape(*shape[:-1], -1, c)
+        e_x = np.moveaxis(e_x.reshape(-1, c, e_x.shape[1]), 1, 2).reshape(*shape[:-1], -1, c)
+        return q.reshape(*shape, -1), hmat.reshape(*shape, c), self._amat, b, e_x
+
+    def contact_operators(self, positions: FloatArray, tracks: np.ndarray | None = None) -> tuple[FloatArray, FloatArray]:
+        """Q (..., c, n) = K g(x) and H (..., c, c) = δ(xᵢ, xⱼ) − g(xᵢ)ᵀ K g(xⱼ)."""
+        q, h, *_ = self.operators(positions, tracks)
+        return q, h
+
+    def effect_operators(
+        self, positions: FloatArray, tracks: np.ndarray | None = None
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """A (k, n), B (..., k, c) and e (..., k, c) with E = A y + B P and E_static = e P_st."""
+        _, _, amat, b, e_x = self.operators(positions, tracks)
+        return amat, b, e_x
 
     def static_influence(self, x: FloatArray) -> FloatArray:
         """e(x): every effect under a unit load at each x, (len(x), k)."""
-        x = np.asarray(x, dtype=float).ravel()
         f, e, xi, on = self._load_vectors(x)
-        d = f @ self._kinv_all
+        return self._influence(f, f @ self._kinv_all, e, xi, on)
+
+    def _influence(self, f: FloatArray, d: FloatArray, e: np.ndarray, xi: FloatArray, on: np.ndarray) -> FloatArray:
         out = d @ self._effect_rows.T
         for k, eff in enumerate(self.effects):
             if eff.kind == "reaction":
@@ -355,35 +386,13 @@ class BeamModel:
                 continue
             h, eie, xp = self._elem_len[ek], self._elem_ei[ek], self._effect_xi[k]
             if eff.kind == "deflection":
-                loc = _fixed_fixed_deflection(np.full(x.size, xp), xi, h, eie)
+                loc = _fixed_fixed_deflection(np.full(xi.size, xp), xi, h, eie)
             elif eff.kind == "moment":
                 loc = _fixed_fixed_moment(xp, xi, h)
             else:
                 loc = _fixed_fixed_shear(xp, xi, h)
             out[:, k] += np.where(same, loc, 0.0)
         return out
-
-    def effect_operators(
-        self, positions: FloatArray, tracks: np.ndarray | None = None
-    ) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """A (k, n), B (..., k, c) and e (..., k, c) with E = A y + B P and E_static = e P_st.
-
-        With nodal forces f = K y − Qᵀ P on the massless beam,
-        E = e_nᵀ f + e(x)·P, so A = e_nᵀ K and B = e(x) − e_nᵀ Q(x)ᵀ.
-        """
-        pos = np.asarray(positions, dtype=float)
-        shape = pos.shape
-        e_nodes = self.static_influence(self.dof_positions)  # (n, k)
-        amat = e_nodes.T @ self.stiffness
-        flat = pos.reshape(-1)
-        e_x = self.static_influence(flat)  # (S·c, k)
-        q, _ = self.contact_operators(flat.reshape(-1, 1))
-        q = q.reshape(flat.size, -1)
-        b = e_x - q @ e_nodes
-        c = shape[-1] if pos.ndim else 1
-        b = np.moveaxis(b.reshape(-1, c, b.shape[1]), 1, 2).reshape(*shape[:-1], -1, c)
-        e_x = np.moveaxis(e_x.reshape(-1, c, e_x.shape[1]), 1, 2).reshape(*shape[:-1], -1, c)
-        return amat, b, e_x
 
     # ----------------------------------------------------------------- dynamics
     def natural_modes(self) -> tuple[FloatArray, FloatArray]:

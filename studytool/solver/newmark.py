@@ -25,7 +25,7 @@ STATUS_OK = 0
 STATUS_DIVERGED = 1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
 def _law_coefficients(law, mode, kt, ks, flim, us, s_prev, u_prev):  # type: ignore[no-untyped-def]
     """Affine contact law S = c + k·u of one contact in the given mode."""
     kts = kt if np.isinf(ks) else kt * ks / (kt + ks)
@@ -42,8 +42,43 @@ def _law_coefficients(law, mode, kt, ks, flim, us, s_prev, u_prev):  # type: ign
     return s_prev - k * u_prev, k
 
 
-@njit(cache=True)
-def integrate(  # noqa: PLR0913, PLR0915
+@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
+def _solve_in_place(a, b, n):  # type: ignore[no-untyped-def]
+    """Solve a x = b for a small dense system by Gaussian elimination with partial pivoting.
+
+    ``a`` (n × n) is overwritten; ``b`` (n) becomes x.
+    """
+    for col in range(n):
+        piv = col
+        best = abs(a[col, col])
+        for r in range(col + 1, n):
+            if abs(a[r, col]) > best:
+                best = abs(a[r, col])
+                piv = r
+        if piv != col:
+            for c in range(n):
+                tmp = a[col, c]
+                a[col, c] = a[piv, c]
+                a[piv, c] = tmp
+            tmp = b[col]
+            b[col] = b[piv]
+            b[piv] = tmp
+        inv = 1.0 / a[col, col]
+        for r in range(col + 1, n):
+            f = a[r, col] * inv
+            if f != 0.0:
+                for c in range(col + 1, n):
+                    a[r, c] -= f * a[col, c]
+                b[r] -= f * b[col]
+    for r in range(n - 1, -1, -1):
+        acc = b[r]
+        for c in range(r + 1, n):
+            acc -= a[r, c] * b[c]
+        b[r] = acc / a[r, r]
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
+def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
     dt,
     beta,
     gamma,
@@ -80,7 +115,8 @@ def integrate(  # noqa: PLR0913, PLR0915
 
     Returns y, v, a (steps+1, n); q (steps+1, nq); P, S, u (steps+1, nc);
     mode (steps+1, nc) (0 stick or tire only, ±1 slipping); status and the
-    step where it stopped.
+    step where it stopped. Written with explicit loops and no allocation per
+    step: the per-step work is O(n²·c) for the bridge and O(c³) for the contacts.
     """
     n_steps = q_all.shape[0] - 1
     nb = m_b.size
@@ -89,6 +125,8 @@ def integrate(  # noqa: PLR0913, PLR0915
     dt2 = dt * dt
     ib = 1.0 / (beta * dt2)
     ig = gamma / (beta * dt)
+    c_pred = 0.5 - beta
+    g_dt = (1.0 - gamma) * dt
 
     y = np.zeros((n_steps + 1, nb))
     v = np.zeros((n_steps + 1, nb))
@@ -101,83 +139,201 @@ def integrate(  # noqa: PLR0913, PLR0915
     u_hist = np.zeros((n_steps + 1, nc))
     mode_hist = np.zeros((n_steps + 1, nc), dtype=np.int64)
 
+    # Which optional terms are present (skip their work when absent).
+    bridge_damped = False
+    for i in range(nb):
+        for j in range(nb):
+            if c_b[i, j] != 0.0:
+                bridge_damped = True
+    vehicle_damped = False
+    for i in range(nq):
+        for j in range(nq):
+            if c_v[i, j] != 0.0:
+                vehicle_damped = True
+    has_unsprung = False
+    has_friction = False
+    for i in range(nc):
+        if m_u[i] != 0.0:
+            has_unsprung = True
+        if np.isfinite(flim[i]) and np.isfinite(ks[i]) and flim[i] != 0.0:
+            has_friction = True
+
     # State at entry.
     y[0] = y0
     v[0] = v0
     q[0] = q0
     qd[0] = qd0
-    s_hist[0] = s0
-    p_hist[0] = p_st + s0
+    for i in range(nc):
+        s_hist[0, i] = s0[i]
+        p_hist[0, i] = p_st[i] + s0[i]
     us = us0.copy()
     uu = uu0.copy()
     ul = ul0.copy()
-    q0m = q_all[0]
-    h0 = h_all[0]
-    u_hist[0] = l_map @ q0 + d_all[0] - q0m @ y0 - h0 @ p_hist[0]
-    a[0] = (q0m.T @ p_hist[0] - k_b @ y0 - c_b @ v0) / m_b
-    qa[0] = np.linalg.solve(m_v, -(l_map.T @ s0) - k_v @ q0 - c_v @ qd0)
+    for i in range(nc):
+        acc = 0.0
+        for j in range(nq):
+            acc += l_map[i, j] * q0[j]
+        acc += d_all[0, i]
+        for j in range(nb):
+            acc -= q_all[0, i, j] * y0[j]
+        for j in range(nc):
+            acc -= h_all[0, i, j] * p_hist[0, j]
+        u_hist[0, i] = acc
+    for j in range(nb):
+        acc = 0.0
+        for i in range(nc):
+            acc += q_all[0, i, j] * p_hist[0, i]
+        for k in range(nb):
+            acc -= k_b[j, k] * y0[k] + c_b[j, k] * v0[k]
+        a[0, j] = acc / m_b[j]
+    rhs_v = -(l_map.T @ s0) - k_v @ q0 - c_v @ qd0
+    qa[0] = np.linalg.solve(m_v, rhs_v)
     mode = np.zeros(nc, dtype=np.int64)
     udot = l_map @ qd0
 
-    gv = kveff_inv @ l_map.T  # (nq, nc)
-    psi = l_map @ gv  # (nc, nc)
-    has_unsprung = False
-    for i in range(nc):
-        if m_u[i] != 0.0:
-            has_unsprung = True
-    eye = np.eye(nc)
+    gv = kveff_inv @ l_map.T  # (nq, nc), constant
+    psi = l_map @ gv  # (nc, nc), constant
     max_passes = 2 * nc + 4
 
-    for s in range(n_steps):
-        qm = q_all[s + 1]
-        hm = h_all[s + 1]
-        yhat = y[s] + dt * v[s] + (0.5 - beta) * dt2 * a[s]
-        vhat = v[s] + (1.0 - gamma) * dt * a[s]
-        rb = m_b * yhat * ib + c_b @ (ig * yhat - vhat)
-        y_r = keff_inv @ rb
-        g = keff_inv @ qm.T  # (nb, nc)
-        phi = qm @ g + hm
-        qhat = q[s] + dt * qd[s] + (0.5 - beta) * dt2 * qa[s]
-        qdhat = qd[s] + (1.0 - gamma) * dt * qa[s]
-        rv = m_v @ qhat * ib + c_v @ (ig * qhat - qdhat)
-        q_r = kveff_inv @ rv
+    # Work arrays, reused every step.
+    yhat = np.empty(nb)
+    vhat = np.empty(nb)
+    rb = np.empty(nb)
+    y_r = np.empty(nb)
+    g = np.empty((nb, nc))
+    phi = np.empty((nc, nc))
+    qhat = np.empty(nq)
+    qdhat = np.empty(nq)
+    rv = np.empty(nq)
+    q_r = np.empty(nq)
+    amat_inv = np.zeros((nc, nc))
+    bvec = np.empty(nc)
+    w = np.empty(nc)
+    zmat = np.empty((nc, nc))
+    lhs = np.empty((nc, nc))
+    sol = np.empty(nc)
+    cvec = np.empty(nc)
+    kvec = np.empty(nc)
+    u_new = np.empty(nc)
+    p_new = np.empty(nc)
+    tmp_c = np.empty(nc)
+    ainv_b = np.empty(nc)
+    if not has_unsprung:
+        for i in range(nc):
+            amat_inv[i, i] = 1.0
 
-        if has_unsprung:
-            dmat = np.diag(m_u * ib)
-            amat = eye - dmat @ (phi - hm)
-            amat_inv = np.ascontiguousarray(np.linalg.inv(amat))
-            bvec = p_st + dmat @ (qm @ (y_r - yhat))
-        else:
-            amat_inv = eye.copy()
-            bvec = p_st.copy()
-        # u = w - Z S  (contact shortening, a function of the spring forces)
-        w = l_map @ q_r + d_all[s + 1] - qm @ y_r - phi @ (amat_inv @ bvec)
-        zmat = psi + phi @ amat_inv
-        u_prev = u_hist[s]
-        s_prev = s_hist[s] - c_contact * udot
-        s_new = np.zeros(nc)
-        u_new = np.zeros(nc)
-        for _ in range(max_passes):
-            cvec = np.zeros(nc)
-            kvec = np.zeros(nc)
+    for s in range(n_steps):
+        # Newmark predictors.
+        for j in range(nb):
+            yhat[j] = y[s, j] + dt * v[s, j] + c_pred * dt2 * a[s, j]
+            vhat[j] = v[s, j] + g_dt * a[s, j]
+        for j in range(nb):
+            acc = m_b[j] * yhat[j] * ib
+            if bridge_damped:
+                for k in range(nb):
+                    acc += c_b[j, k] * (ig * yhat[k] - vhat[k])
+            rb[j] = acc
+        for j in range(nb):
+            acc = 0.0
+            for k in range(nb):
+                acc += keff_inv[j, k] * rb[k]
+            y_r[j] = acc
+        # G = Keff⁻¹ Qᵀ and Φ = Q G + H
+        for j in range(nb):
             for i in range(nc):
-                ci, ki = _law_coefficients(law[i], mode[i], kt[i], ks[i], flim[i], us[i], s_prev[i], u_prev[i])
+                acc = 0.0
+                for k in range(nb):
+                    acc += keff_inv[j, k] * q_all[s + 1, i, k]
+                g[j, i] = acc
+        for i in range(nc):
+            for l in range(nc):
+                acc = h_all[s + 1, i, l]
+                for k in range(nb):
+                    acc += q_all[s + 1, i, k] * g[k, l]
+                phi[i, l] = acc
+        for j in range(nq):
+            qhat[j] = q[s, j] + dt * qd[s, j] + c_pred * dt2 * qa[s, j]
+            qdhat[j] = qd[s, j] + g_dt * qa[s, j]
+        for j in range(nq):
+            acc = 0.0
+            for k in range(nq):
+                acc += m_v[j, k] * qhat[k] * ib
+                if vehicle_damped:
+                    acc += c_v[j, k] * (ig * qhat[k] - qdhat[k])
+            rv[j] = acc
+        for j in range(nq):
+            acc = 0.0
+            for k in range(nq):
+                acc += kveff_inv[j, k] * rv[k]
+            q_r[j] = acc
+
+        # Contact forces P = A⁻¹ (b + S); shortening u = w − Z S.
+        for i in range(nc):
+            bvec[i] = p_st[i]
+        if has_unsprung:
+            for i in range(nc):
+                for l in range(nc):
+                    lhs[i, l] = (1.0 if i == l else 0.0) - m_u[i] * ib * (phi[i, l] - h_all[s + 1, i, l])
+                acc = 0.0
+                for k in range(nb):
+                    acc += q_all[s + 1, i, k] * (y_r[k] - yhat[k])
+                bvec[i] += m_u[i] * ib * acc
+            for col in range(nc):
+                for i in range(nc):
+                    zmat[i, col] = lhs[i, col]
+                for i in range(nc):
+                    sol[i] = 1.0 if i == col else 0.0
+                _solve_in_place(zmat, sol, nc)
+                for i in range(nc):
+                    amat_inv[i, col] = sol[i]
+        for i in range(nc):
+            acc = 0.0
+            for l in range(nc):
+                acc += amat_inv[i, l] * bvec[l]
+            ainv_b[i] = acc
+        for i in range(nc):
+            acc = d_all[s + 1, i]
+            for j in range(nq):
+                acc += l_map[i, j] * q_r[j]
+            for k in range(nb):
+                acc -= q_all[s + 1, i, k] * y_r[k]
+            for l in range(nc):
+                acc -= phi[i, l] * ainv_b[l]
+            w[i] = acc
+            for l in range(nc):
+                acc2 = psi[i, l]
+                for m in range(nc):
+                    acc2 += phi[i, m] * amat_inv[m, l]
+                zmat[i, l] = acc2
+
+        for _ in range(max_passes):
+            for i in range(nc):
+                s_prev_i = s_hist[s, i] - c_contact[i] * udot[i]
+                ci, ki = _law_coefficients(law[i], mode[i], kt[i], ks[i], flim[i], us[i], s_prev_i, u_hist[s, i])
                 if c_contact[i] != 0.0:
                     # dashpot across the assembly, trapezoidal rate u̇₁ = 2(u₁ − u₀)/Δt − u̇₀
                     kc = 2.0 * c_contact[i] / dt
-                    ci = ci - kc * u_prev[i] - c_contact[i] * udot[i]
+                    ci = ci - kc * u_hist[s, i] - c_contact[i] * udot[i]
                     ki = ki + kc
                 cvec[i] = ci
                 kvec[i] = ki
-            lhs = eye + np.diag(kvec) @ zmat
-            rhs = cvec + kvec * w
-            s_new = np.linalg.solve(lhs, rhs)
-            u_new = w - zmat @ s_new
+            for i in range(nc):
+                for l in range(nc):
+                    lhs[i, l] = (1.0 if i == l else 0.0) + kvec[i] * zmat[i, l]
+                sol[i] = cvec[i] + kvec[i] * w[i]
+            _solve_in_place(lhs, sol, nc)
+            for i in range(nc):
+                acc = w[i]
+                for l in range(nc):
+                    acc -= zmat[i, l] * sol[l]
+                u_new[i] = acc
+            if not has_friction:
+                break
             changed = False
             for i in range(nc):
                 if np.isinf(flim[i]) or np.isinf(ks[i]) or flim[i] == 0.0:
                     continue
-                spring = s_new[i] - c_contact[i] * (2.0 * (u_new[i] - u_prev[i]) / dt - udot[i])
+                spring = sol[i] - c_contact[i] * (2.0 * (u_new[i] - u_hist[s, i]) / dt - udot[i])
                 if law[i] == LAW_EXACT:
                     if mode[i] == 0:
                         f = spring - ks[i] * us[i]
@@ -190,7 +346,7 @@ def integrate(  # noqa: PLR0913, PLR0915
                             mode[i] = 0
                             changed = True
                 else:
-                    du = u_new[i] - u_prev[i]
+                    du = u_new[i] - u_hist[s, i]
                     want = 0
                     if du > 0.0 and u_new[i] > uu[i]:
                         want = 1
@@ -203,38 +359,51 @@ def integrate(  # noqa: PLR0913, PLR0915
                 break
 
         # Commit the friction state.
+        if has_friction:
+            for i in range(nc):
+                if np.isinf(flim[i]) or np.isinf(ks[i]) or flim[i] == 0.0:
+                    continue
+                if law[i] == LAW_EXACT:
+                    if mode[i] != 0:
+                        us[i] = (kt[i] * u_new[i] - mode[i] * flim[i]) / (kt[i] + ks[i])
+                elif mode[i] != 0:
+                    du = u_new[i] - u_hist[s, i]
+                    uu[i] += du
+                    ul[i] += du
         for i in range(nc):
-            if np.isinf(flim[i]) or np.isinf(ks[i]) or flim[i] == 0.0:
-                continue
-            if law[i] == LAW_EXACT:
-                if mode[i] != 0:
-                    us[i] = (kt[i] * u_new[i] - mode[i] * flim[i]) / (kt[i] + ks[i])
-            elif mode[i] != 0:
-                du = u_new[i] - u_prev[i]
-                uu[i] += du
-                ul[i] += du
-        p_new = amat_inv @ (bvec + s_new)
-        y1 = y_r + g @ p_new
-        a1 = (y1 - yhat) * ib
-        q1 = q_r - gv @ s_new
-        qa1 = (q1 - qhat) * ib
-        y[s + 1] = y1
-        a[s + 1] = a1
-        v[s + 1] = vhat + gamma * dt * a1
-        q[s + 1] = q1
-        qa[s + 1] = qa1
-        qd[s + 1] = qdhat + gamma * dt * qa1
-        p_hist[s + 1] = p_new
-        s_hist[s + 1] = s_new
-        u_hist[s + 1] = u_new
-        mode_hist[s + 1] = mode
-        udot = 2.0 * (u_new - u_prev) / dt - udot
+            tmp_c[i] = bvec[i] + sol[i]
+        for i in range(nc):
+            acc = 0.0
+            for l in range(nc):
+                acc += amat_inv[i, l] * tmp_c[l]
+            p_new[i] = acc
         big = 0.0
         for j in range(nb):
-            if not np.isfinite(y1[j]):
+            acc = y_r[j]
+            for i in range(nc):
+                acc += g[j, i] * p_new[i]
+            y[s + 1, j] = acc
+            a1 = (acc - yhat[j]) * ib
+            a[s + 1, j] = a1
+            v[s + 1, j] = vhat[j] + gamma * dt * a1
+            if not np.isfinite(acc):
                 big = np.inf
-            elif abs(y1[j]) > big:
-                big = abs(y1[j])
+            elif abs(acc) > big:
+                big = abs(acc)
+        for j in range(nq):
+            acc = q_r[j]
+            for i in range(nc):
+                acc -= gv[j, i] * sol[i]
+            q[s + 1, j] = acc
+            qa1 = (acc - qhat[j]) * ib
+            qa[s + 1, j] = qa1
+            qd[s + 1, j] = qdhat[j] + gamma * dt * qa1
+        for i in range(nc):
+            p_hist[s + 1, i] = p_new[i]
+            s_hist[s + 1, i] = sol[i]
+            udot[i] = 2.0 * (u_new[i] - u_hist[s, i]) / dt - udot[i]
+            u_hist[s + 1, i] = u_new[i]
+            mode_hist[s + 1, i] = mode[i]
         if big > divergence_limit:
             return y, v, a, q, p_hist, s_hist, u_hist, mode_hist, STATUS_DIVERGED, s + 1
     return y, v, a, q, p_hist, s_hist, u_hist, mode_hist, STATUS_OK, n_steps

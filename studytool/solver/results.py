@@ -16,14 +16,14 @@ Maxima are taken over every ``sampling``-th step (1: every step; the seed: N/100
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
 from studytool.bridges.base import Effect, FloatArray
 
 
-@dataclass(frozen=True)
-class EffectMaximum:
+class EffectMaximum(NamedTuple):
     """Maximum of one effect: sense (+1/−1), maximum static Γ_sm, maximum dynamic,
     amplification factor, ξ at the dynamic and at the static maximum, impact factor."""
 
@@ -71,7 +71,10 @@ class CrossingResult:
 
     @property
     def effect_names(self) -> tuple[str, ...]:
-        return tuple(e.name for e in self.effects)
+        names = self._cache.get("names")
+        if names is None:
+            names = self._cache["names"] = tuple(e.name for e in self.effects)
+        return names  # type: ignore[return-value]
 
     def index(self, name: str) -> int:
         try:
@@ -88,25 +91,24 @@ class CrossingResult:
         if "maxima" in self._cache:
             return self._cache["maxima"]  # type: ignore[return-value]
         idx = self._sampled()
-        out: dict[str, EffectMaximum] = {}
-        for k, eff in enumerate(self.effects):
-            st, dy = self.static[idx, k], self.dynamic[idx, k]
-            sense = eff.sense or (1 if st.max() >= -st.min() else -1)
-            s_st, s_dy = sense * st, sense * dy
-            i_st, i_dy = int(np.argmax(s_st)), int(np.argmax(s_dy))
-            gsm = float(s_st[i_st])
-            af = float(s_dy[i_dy] / gsm) if gsm > 0 else float("nan")
-            impact = float(np.max(np.abs(dy)) / gsm - 1.0) if gsm > 0 else float("nan")
-            out[eff.name] = EffectMaximum(
-                eff.name,
-                sense,
-                gsm,
-                float(s_dy[i_dy]),
-                af,
-                float(self.xi[idx[i_dy]]),
-                float(self.xi[idx[i_st]]),
-                impact,
-            )
+        st, dy = self.static[idx], self.dynamic[idx]
+        fixed = np.array([e.sense for e in self.effects])
+        auto = np.where(st.max(axis=0) >= -st.min(axis=0), 1, -1)
+        sense = np.where(fixed != 0, fixed, auto)
+        s_st, s_dy = st * sense, dy * sense
+        i_st, i_dy = np.argmax(s_st, axis=0), np.argmax(s_dy, axis=0)
+        cols = np.arange(sense.size)
+        gsm = s_st[i_st, cols]
+        gdm = s_dy[i_dy, cols]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            af = np.where(gsm > 0, gdm / gsm, np.nan)
+            impact = np.where(gsm > 0, np.abs(dy).max(axis=0) / gsm - 1.0, np.nan)
+        xi = self.xi
+        rows = zip(
+            self.effect_names, sense.tolist(), gsm.tolist(), gdm.tolist(), af.tolist(),
+            xi[idx[i_dy]].tolist(), xi[idx[i_st]].tolist(), impact.tolist(), strict=True,
+        )  # fmt: skip
+        out = {row[0]: EffectMaximum(*row) for row in rows}
         self._cache["maxima"] = out
         return out
 

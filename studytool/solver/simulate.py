@@ -88,20 +88,105 @@ class BridgeDynamics:
     stiffness: FloatArray
     periods: FloatArray
     modes: FloatArray = field(repr=False)
+    omega: FloatArray = field(repr=False)
+    modal_damping: FloatArray = field(repr=False)
+
+    def effective_inverse(self, ib: float, ig: float) -> FloatArray:
+        """(K + M/(βΔt²) + γC/(βΔt))⁻¹ from the mass-normalised modes: C is diagonal in them
+        for mass-proportional and Rayleigh damping, so the inverse is Φ diag(1/d) Φᵀ."""
+        d = self.omega**2 + ib + ig * self.modal_damping
+        return np.ascontiguousarray((self.modes / d) @ self.modes.T)
 
     @classmethod
     def build(cls, model: BridgeModel, settings: Settings) -> BridgeDynamics:
         m = np.asarray(model.masses, dtype=float)
         k = np.asarray(model.stiffness, dtype=float)
-        omega2, modes = linalg.eigh(k, np.diag(m))
-        omega = np.sqrt(omega2)
+        omega, modes = modal_analysis(model)
         zeta = settings.damping_ratio
         if settings.damping_model == "mass" or omega.size < 2:
-            c = 2 * zeta * omega[0] * np.diag(m)
+            a_m, b_k = 2 * zeta * omega[0], 0.0
         else:
             w1, w2 = omega[0], omega[1]
-            c = (2 * zeta * w1 * w2 / (w1 + w2)) * np.diag(m) + (2 * zeta / (w1 + w2)) * k
-        return cls(m, c, k, 2 * np.pi / omega, modes)
+            a_m, b_k = 2 * zeta * w1 * w2 / (w1 + w2), 2 * zeta / (w1 + w2)
+        c = a_m * np.diag(m) + b_k * k if zeta else np.zeros_like(k)
+        return cls(m, c, k, 2 * np.pi / omega, modes, omega, a_m + b_k * omega**2)
+
+
+def _model_cache(model: BridgeModel) -> dict[object, object]:
+    """A per-model cache of derived arrays (models are immutable once built)."""
+    cache = getattr(model, "_studytool_cache", None)
+    if cache is None:
+        cache = {}
+        model._studytool_cache = cache  # type: ignore[attr-defined]
+    return cache
+
+
+def modal_analysis(model: BridgeModel) -> tuple[FloatArray, FloatArray]:
+    """Circular frequencies ω_n (ascending) and mass-normalised modes of a bridge model (cached)."""
+    cache = _model_cache(model)
+    if "modes" not in cache:
+        omega2, modes = linalg.eigh(np.asarray(model.stiffness, float), np.diag(np.asarray(model.masses, float)))
+        if omega2[0] <= 0:
+            msg = "bridge model: the stiffness matrix is not positive definite; the structure is a mechanism"
+            raise ModelError(msg)
+        cache["modes"] = (np.sqrt(omega2), modes)
+    return cache["modes"]  # type: ignore[return-value]
+
+
+@dataclass(frozen=True, eq=False)
+class CrossingOperators:
+    """Everything the loop and the recovery need from the bridge for one crossing grid (speed-independent):
+    positions (S, c); Q (S, c, n); H (S, c, c); A (k, n); B and e per contact, (c, S, k)."""
+
+    positions: FloatArray
+    q_all: FloatArray
+    h_all: FloatArray
+    amat: FloatArray
+    bmat: FloatArray
+    emat: FloatArray
+
+
+def crossing_operators(
+    model: BridgeModel, offsets: FloatArray, tracks: np.ndarray, n_cross: int, n_total: int
+) -> CrossingOperators:
+    """Influence operators at the exact positions x = s·ℓ_b/N − offset, s = 0 … n_total (cached per model).
+
+    Positions depend on N and the vehicle's geometry only, not on its speed,
+    weight or springs, so a parametric sweep evaluates them once.
+    """
+    cache = _model_cache(model)
+    key = ("operators", n_cross, n_total, tuple(np.asarray(offsets, float)), tuple(np.asarray(tracks, int)))
+    hit = cache.get(key)
+    if hit is not None:
+        return hit  # type: ignore[return-value]
+    length = float(model.length)
+    front = np.arange(n_total + 1) * (length / n_cross)
+    positions = front[:, None] - np.asarray(offsets, float)[None, :]
+    q_all, h_all, amat, bmat, emat = model.operators(positions, tracks)
+    ops = CrossingOperators(
+        positions,
+        np.ascontiguousarray(q_all, dtype=float),
+        np.ascontiguousarray(h_all, dtype=float),
+        np.ascontiguousarray(amat, dtype=float),
+        np.ascontiguousarray(np.moveaxis(bmat, -1, 0), dtype=float),
+        np.ascontiguousarray(np.moveaxis(emat, -1, 0), dtype=float),
+    )
+    for arr in (ops.positions, ops.q_all, ops.h_all, ops.amat, ops.bmat, ops.emat):
+        arr.flags.writeable = False
+    stale = [k for k in cache if isinstance(k, tuple) and k[0] == "operators"]
+    if len(stale) >= 16:  # keep memory bounded across very different studies
+        for k in stale[:8]:
+            del cache[k]
+    cache[key] = ops
+    return ops
+
+
+def _largest_flexibility(model: BridgeModel) -> float:
+    """max |K⁻¹|: the deflection scale of a unit load, for the divergence check (cached)."""
+    cache = _model_cache(model)
+    if "flexibility" not in cache:
+        cache["flexibility"] = float(np.abs(np.linalg.inv(np.asarray(model.stiffness, float))).max())
+    return cache["flexibility"]  # type: ignore[return-value]
 
 
 def _profile_values(profile: Profile, x: FloatArray) -> FloatArray:
@@ -123,10 +208,11 @@ def _profile_values(profile: Profile, x: FloatArray) -> FloatArray:
 
 def _shortest_period_bound(dyn: BridgeDynamics, veh: VehicleSystem) -> float:
     """A lower bound of the coupled system's shortest period (Weyl: λ_max(A+B) ≤ λ_max(A) + λ_max(B))."""
-    lam_b = float((2 * np.pi / dyn.periods.min()) ** 2)
-    mv_min = float(linalg.eigvalsh(veh.mass).min())
-    kc = np.maximum(veh.tire_stiffness, 0.0)
-    lam_c = float(np.sum(kc * (1 / dyn.masses.min() + 1 / mv_min)))
+    lam_b = float((2 * np.pi / dyn.periods[-1]) ** 2)
+    mass = veh.mass
+    diagonal = not np.any(mass - np.diag(np.diagonal(mass)))
+    mv_min = float(np.diagonal(mass).min() if diagonal else np.linalg.eigvalsh(mass).min())
+    lam_c = float(veh.tire_stiffness.sum()) * (1 / float(dyn.masses.min()) + 1 / mv_min)
     kv = veh.stiffness
     lam_v = float(linalg.eigvalsh(kv, veh.mass).max()) if np.any(kv) else 0.0
     return 2 * np.pi / math.sqrt(lam_b + lam_c + lam_v)
@@ -190,11 +276,8 @@ def simulate_crossing(
 
     s_idx = np.arange(n_total + 1)
     front = s_idx * dx
-    positions = front[:, None] - vehicle.offsets[None, :]
-    tracks = vehicle.tracks
-    q_all, h_all = model.contact_operators(positions, tracks)
-    q_all = np.ascontiguousarray(q_all, dtype=float)
-    h_all = np.ascontiguousarray(h_all, dtype=float)
+    ops = crossing_operators(model, vehicle.offsets, vehicle.tracks, n_cross, n_total)
+    positions, q_all, h_all = ops.positions, ops.q_all, ops.h_all
 
     limit = stability_limit(beta)
     if dt > limit * t_bound:
@@ -211,10 +294,12 @@ def simulate_crossing(
     d_all = np.ascontiguousarray(_profile_values(profile, positions))
     ib = 1.0 / (beta * dt * dt)
     ig = _GAMMA / (beta * dt)
-    keff = dyn.stiffness + np.diag(dyn.masses) * ib + dyn.damping * ig
-    keff_inv = linalg.inv(keff)
+    keff_inv = dyn.effective_inverse(ib, ig)
     kveff = vehicle.stiffness + vehicle.mass * ib + vehicle.damping * ig
-    kveff_inv = linalg.inv(kveff)
+    if kveff.shape == (1, 1):
+        kveff_inv = 1.0 / kveff
+    else:
+        kveff_inv = np.linalg.inv(kveff)
 
     # Initial state of the contacts (Art. 9.3, 13).
     kt, ks, flim = vehicle.tire_stiffness, vehicle.suspension_stiffness, vehicle.friction_limit
@@ -227,12 +312,12 @@ def simulate_crossing(
         ul0 = np.where(np.isfinite(flim), u0 - (flim + f0) / kt, -np.inf)
     law = np.full(vehicle.contacts, newmark.LAW_SEED if settings.friction_rule == "seed" else newmark.LAW_EXACT)
     target = u0 - d_all[0]
-    if np.allclose(vehicle.contact_map, np.eye(vehicle.contacts)):
+    if vehicle.contact_map_is_identity:
         q0 = target.copy()
     else:
         q0 = linalg.lstsq(vehicle.contact_map, target)[0]
     nb = dyn.masses.size
-    scale = float(np.abs(vehicle.static_loads).sum() * np.abs(np.linalg.inv(dyn.stiffness)).max())
+    scale = float(np.abs(vehicle.static_loads).sum()) * _largest_flexibility(model)
     y, v, a, _q, p, s_hist, u_hist, mode, status, stopped = newmark.integrate(
         dt,
         beta,
@@ -273,9 +358,11 @@ def simulate_crossing(
         )
         raise SolverError(msg)
 
-    amat, bmat, emat = model.effect_operators(positions, tracks)
-    dynamic = y @ amat.T + np.einsum("skc,sc->sk", bmat, p)
-    static = np.einsum("skc,c->sk", emat, vehicle.static_loads)
+    dynamic = y @ ops.amat.T
+    static = np.zeros_like(dynamic)
+    for i, p_st in enumerate(vehicle.static_loads.tolist()):
+        dynamic += ops.bmat[i] * p[:, i : i + 1]
+        static += ops.emat[i] * p_st
     return CrossingResult(
         effects=tuple(model.effects),
         time=s_idx * dt,

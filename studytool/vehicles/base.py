@@ -12,6 +12,7 @@ with their ``offsets`` behind the leading contact.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -49,6 +50,12 @@ class VehicleSystem:
     initial_spring_force: FloatArray
     initial_friction: FloatArray
     initial_velocity: FloatArray
+
+    @cached_property
+    def contact_map_is_identity(self) -> bool:
+        """True when each contact spring acts on its own coordinate (the highway units)."""
+        cmap = self.contact_map
+        return cmap.shape[0] == cmap.shape[1] and bool(np.array_equal(cmap, np.eye(cmap.shape[0])))
 
     @property
     def contacts(self) -> int:

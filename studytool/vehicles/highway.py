@@ -23,6 +23,32 @@ from studytool.vehicles.base import FloatArray, VehicleSystem
 from studytool.vehicles.suspension import Suspension
 
 
+def static_axle_loads(
+    weight: float,
+    axles: int,
+    tractor_weight: float,
+    trailer_weight: float,
+    axle_weights: tuple[float, ...],
+    a1: float,
+    a3: float,
+    a5: float,
+) -> FloatArray:
+    """P_st,i [force] of a load unit: axle 1 a1·W1 + a5·a3·W2 + w1, axle 2 a2·W1 + (1−a5)·a3·W2 + w2,
+    axle 3 a4·W2 + w3 (fractions of W as in ``HighwayVehicle``)."""
+    u = (*axle_weights, 0.0, 0.0)[:3]
+    if axles == 1:
+        return np.array([weight])
+    if axles == 2:
+        p = [a1 * tractor_weight + u[0], (1 - a1) * tractor_weight + u[1]]
+    else:
+        p = [
+            a1 * tractor_weight + a5 * a3 * trailer_weight + u[0],
+            (1 - a1) * tractor_weight + (1 - a5) * a3 * trailer_weight + u[1],
+            (1 - a3) * trailer_weight + u[2],
+        ]
+    return weight * np.array(p)
+
+
 @dataclass(frozen=True)
 class AxleStart:
     """Initial condition of one axle as it enters: interaction force P(0)/P_st,
@@ -193,16 +219,9 @@ class HighwayVehicle:
 
     def static_loads(self) -> FloatArray:
         """P_st,i [force] from the geometry: axle 1 a1·W1 + a5·a3·W2 + w1, and so on."""
-        w1f, w2f, u1, u2, u3 = self._fractions()
-        a1, a3, a5 = self.a1, self.a3, self.a5
-        n = self.axles
-        if n == 1:
-            return np.array([self.weight])
-        if n == 2:
-            p = [a1 * w1f + u1, (1 - a1) * w1f + u2]
-        else:
-            p = [a1 * w1f + a5 * a3 * w2f + u1, (1 - a1) * w1f + (1 - a5) * a3 * w2f + u2, (1 - a3) * w2f + u3]
-        return self.weight * np.array(p)
+        return static_axle_loads(
+            self.weight, self.axles, self.tractor_weight, self.trailer_weight, self.axle_weights, self.a1, self.a3, self.a5
+        )
 
     def inertia_coefficients(self) -> FloatArray:
         """The dimensionless matrix A of Eq. 3 (order = number of axles)."""
