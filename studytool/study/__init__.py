@@ -1,0 +1,1 @@
+"""Study workbooks: parameter declarations, the template, the loader, and cases to runs."""

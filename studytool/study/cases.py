@@ -1,0 +1,76 @@
+"""One row of the case table → one crossing (the seed's three-span bridge and load units)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+from studytool.bridges.beam import ContinuousBeam
+from studytool.parametric import AxleRatios, SeedLoading, simulate
+from studytool.solver.results import CrossingResult
+
+
+def _spacings(value: object) -> tuple[float, ...]:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return ()
+    if isinstance(value, (int, float)):
+        return (float(value),)
+    return tuple(float(t) for t in str(value).replace(",", ";").split(";") if t.strip())
+
+
+def _optional(value: object) -> float | None:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return None
+    return float(value)  # type: ignore[arg-type]
+
+
+def loading_of(case: Mapping[str, object]) -> SeedLoading:
+    """The load unit of a case: every axle gets the case's frequency, friction and initial state."""
+    axles = int(case["axles"])  # type: ignore[call-overload]
+    mu = float(case["friction_coefficient"])  # type: ignore[arg-type]
+    fv = float(case["frequency_ratio"])  # type: ignore[arg-type]
+    ft, fts = _optional(case.get("tire_frequency_ratio")), _optional(case.get("series_frequency_ratio"))
+    if math.isinf(mu):
+        tire, series = (ft if ft is not None else fv), fts
+    elif mu == 0:
+        series = fts if fts is not None else fv
+        tire = max(ft if ft is not None else series, series)
+    else:
+        tire, series = ft, fts  # validated present by the loader
+    axle = AxleRatios(tire, series, mu, float(case["initial_force_ratio"]), float(case["initial_friction_ratio"]))  # type: ignore[arg-type]
+    spacing = _spacings(case.get("axle_spacing_ratios"))
+    if axles == 1:
+        return SeedLoading((axle,), label="single axle")
+    if axles == 2:
+        base = SeedLoading.two_axle(spacing[0])
+        return SeedLoading((axle, axle), spacing, base.tractor_weight, 0.0, base.axle_weights,
+                           float(case["tractor_index"]), 1.0, base.a1, 0.5, 0.0, label="two axles")  # type: ignore[arg-type]  # fmt: skip
+    base = SeedLoading.three_axle(tuple(spacing))  # type: ignore[arg-type]
+    return SeedLoading((axle, axle, axle), spacing, base.tractor_weight, base.trailer_weight, base.axle_weights,
+                       float(case["tractor_index"]), float(case["trailer_index"]), base.a1, base.a3, base.a5,  # type: ignore[arg-type]
+                       label="three axles")  # fmt: skip
+
+
+def bridge_of(case: Mapping[str, object]) -> ContinuousBeam:
+    return ContinuousBeam.three_span(
+        float(case["span_ratio"]), int(case["side_panels"]), int(case["center_panels"])  # type: ignore[arg-type, call-overload]
+    )
+
+
+def run_case(case: Mapping[str, object], maxima_sampling: str = "every step", free_vibration: float = 0.0) -> CrossingResult:
+    """Simulate one case of a study (all values dimensionless, as the case table holds them)."""
+    steps = int(case["steps"])  # type: ignore[call-overload]
+    sampling = max(1, steps // 100) if maxima_sampling == "every N/100 steps" else 1
+    return simulate(
+        bridge_of(case),
+        loading_of(case),
+        speed_parameter=float(case["speed_parameter"]),  # type: ignore[arg-type]
+        weight_ratio=float(case["weight_ratio"]),  # type: ignore[arg-type]
+        steps=steps,
+        newmark_beta=float(case["newmark_beta"]),  # type: ignore[arg-type]
+        damping_ratio=float(case["damping_ratio"]),  # type: ignore[arg-type]
+        damping_model=str(case["damping_model"]),
+        friction_rule=str(case["friction_rule"]),
+        sampling=sampling,
+        free_vibration=free_vibration,
+    )

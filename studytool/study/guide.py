@@ -1,0 +1,86 @@
+"""The user guide's parameter tables, written from the declarations (`docs/user-guide.md`)."""
+
+from __future__ import annotations
+
+import math
+
+from studytool.study.params import PARAMS, SHEETS
+
+GUIDE_HEAD = """# User guide: filling in a study sheet
+
+A study is one Excel workbook. `studytool new STUDY.xlsx` writes a blank one with
+instructions; `studytool validate STUDY.xlsx` checks it and lists every problem
+at once as `Sheet!Cell: found <value>; expected <what>`. The shipped studies in
+`studies/` are worked examples: `huang_veletsos_1960.xlsx` holds every solution of
+the seed's Chapter V, `quickstart.xlsx` a small grid in physical units.
+
+## The sheets
+
+- **Study**: the study's name (it names the output folder `out/<name>/`), title,
+  author, description.
+- **Bridge**, **Vehicle**, **Solver**, **Outputs**: one row per parameter. Type in
+  the yellow *value* cell; where the *unit* cell offers a choice, pick the unit the
+  value is in. A blank value takes the default.
+- **Grid**: one row per parameter to vary — a list of values (`0.12; 0.14; 0.16`)
+  or *start*, *stop* and *step* (stop included). Values are in the unit chosen for
+  that parameter on its own sheet. *combine* is `all combinations` (every
+  combination of the rows) or `zipped` (the lists side by side, equally long). A
+  grid larger than *case_limit* runs only with *confirm_large* = yes. To vary the
+  axle spacings, separate the alternatives with `|`: `0.15; 0.3 | 0.2; 0.4`.
+- **Cases** (optional): one explicit case per row, the parameters in the column
+  headings; blank cells take the values of the parameter sheets. Cases run in
+  addition to the grid; with neither, the study is the single case of the sheets.
+
+## Units
+
+Every value can be given as the seed gives it, dimensionless, or in a physical
+unit converted with the bridge's reference values on the Bridge sheet (centre
+span L, its weight W_b, fundamental frequency f_b of the bridge):
+
+| quantity | dimensionless | physical units | conversion |
+|---|---|---|---|
+| speed | α = V·T_b/(2L) | mph, km/h, ft/s, m/s | α = V/(2·L·f_b) |
+| vehicle weight | W/W_b | kips, kN | W/W_b |
+| axle frequency | f/f_b | Hz | f/f_b |
+| axle spacing | s = ℓ/L | ft, m | ℓ/L |
+
+The seed's reference case (Art. 16) is a 64-80-64 ft bridge with W_b = 383 kips and
+f_b = 3.7 Hz (Table 3) crossed at about 60 mph: α = 0.15. Its weight ratio
+W/W_b = 0.175 is the seed's representative value (64/383 = 0.167 for the 64-kip
+single axle of Table 4, 72/383 = 0.188 for the 72-kip H20-S16 unit).
+
+## Worked example: the seed's reference case
+
+On the **Vehicle** sheet keep `axles` 1, `speed_parameter` 0.15 (α), `weight_ratio`
+0.175, `frequency_ratio` 1, `friction_coefficient` inf. On the **Solver** sheet set
+`newmark_beta` 1/6, `friction_rule` seed and `maxima_sampling` every N/100 steps
+(the seed's settings), `steps` 600. To run the seed's speed sweep, add a **Grid**
+row `speed_parameter` with start 0.12, stop 0.18, step 0.01, and a second row
+`weight_ratio` with values `0.175; 0.3`: `studytool validate` then reports
+`valid — study '<name>', 14 cases`.
+
+## Every parameter
+"""
+
+
+def _default(value: object) -> str:
+    if value is None:
+        return "blank"
+    if isinstance(value, float) and math.isinf(value):
+        return "inf"
+    return str(value)
+
+
+def user_guide_markdown() -> str:
+    lines = [GUIDE_HEAD.rstrip("\n")]
+    for sheet in SHEETS:
+        lines += ["", f"### {sheet}", "", "| parameter | symbol | unit | default | allowed | varies | note |", "|---|---|---|---|---|---|---|"]
+        for p in PARAMS:
+            if p.sheet != sheet:
+                continue
+            units = ", ".join(p.units)
+            varies = "yes" if p.gridable else ""
+            lines.append(
+                f"| `{p.name}` | {p.symbol} | {units} | {_default(p.default)} | {p.range_text()} | {varies} | {p.note} |"
+            )
+    return "\n".join(lines) + "\n"

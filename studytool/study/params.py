@@ -1,0 +1,200 @@
+"""One declaration per study parameter, and unit conversions (seed Art. 11).
+
+Every parameter is declared once here — name, symbol, sheet, kind, units,
+default, range, note — and the template workbook, the loader's validation,
+the case table's columns, the user guide and the report's labels all read the
+declaration. Values are held in the seed's dimensionless form; a value given in
+a physical unit is converted with the bridge's reference values (centre span
+L, its weight W_b, fundamental frequency f_b):
+
+- speed:       α = V·T_b/(2L) = V/(2 L f_b)
+- weight:      W/W_b
+- frequency:   f/f_b
+- axle spacing s = ℓ/L
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+FT = 0.3048  # m
+MPH = 5280 * FT / 3600  # m/s
+KMH = 1 / 3.6  # m/s
+KIP = 4448.2216152605  # N
+KN = 1000.0  # N
+
+# unit → (quantity, factor to SI); the first unit of each quantity is dimensionless
+UNITS: dict[str, tuple[str, float]] = {
+    "α": ("speed", 1.0),
+    "mph": ("speed", MPH),
+    "km/h": ("speed", KMH),
+    "ft/s": ("speed", FT),
+    "m/s": ("speed", 1.0),
+    "W/W_b": ("weight", 1.0),
+    "kips": ("weight", KIP),
+    "kN": ("weight", KN),
+    "f/f_b": ("frequency", 1.0),
+    "Hz": ("frequency", 1.0),
+    "ℓ/L": ("length", 1.0),
+    "ft": ("length", FT),
+    "m": ("length", 1.0),
+}
+DIMENSIONLESS_UNITS = {"α", "W/W_b", "f/f_b", "ℓ/L"}
+
+
+@dataclass(frozen=True)
+class Reference:
+    """The bridge's reference values for unit conversion: L [m], W_b [N], f_b [Hz] (None: not given)."""
+
+    span_m: float | None = None
+    weight_n: float | None = None
+    frequency_hz: float | None = None
+
+
+class ConversionError(ValueError):
+    """A physical unit that needs a reference value the sheet does not give."""
+
+
+def to_dimensionless(value: float, unit: str, ref: Reference) -> float:
+    """The seed's dimensionless value of ``value`` given in ``unit``."""
+    quantity, factor = UNITS[unit]
+    if unit in DIMENSIONLESS_UNITS:
+        return value
+    si = value * factor
+    if quantity == "speed":
+        _need(ref, "span_m", "frequency_hz", unit=unit)
+        return si / (2 * ref.span_m * ref.frequency_hz)  # type: ignore[operator]
+    if quantity == "weight":
+        _need(ref, "weight_n", unit=unit)
+        return si / ref.weight_n  # type: ignore[operator]
+    if quantity == "frequency":
+        _need(ref, "frequency_hz", unit=unit)
+        return si / ref.frequency_hz  # type: ignore[operator]
+    _need(ref, "span_m", unit=unit)
+    return si / ref.span_m  # type: ignore[operator]
+
+
+def from_dimensionless(value: float, unit: str, ref: Reference) -> float:
+    """The value in ``unit`` of a dimensionless value (the inverse of ``to_dimensionless``)."""
+    quantity, factor = UNITS[unit]
+    if unit in DIMENSIONLESS_UNITS:
+        return value
+    if quantity == "speed":
+        _need(ref, "span_m", "frequency_hz", unit=unit)
+        si = value * 2 * ref.span_m * ref.frequency_hz  # type: ignore[operator]
+    elif quantity == "weight":
+        _need(ref, "weight_n", unit=unit)
+        si = value * ref.weight_n  # type: ignore[operator]
+    elif quantity == "frequency":
+        _need(ref, "frequency_hz", unit=unit)
+        si = value * ref.frequency_hz  # type: ignore[operator]
+    else:
+        _need(ref, "span_m", unit=unit)
+        si = value * ref.span_m  # type: ignore[operator]
+    return si / factor
+
+
+_REFERENCE_LABELS = {
+    "span_m": "center_span (L) on the Bridge sheet",
+    "weight_n": "center_span_weight (W_b) on the Bridge sheet",
+    "frequency_hz": "fundamental_frequency (f_b) on the Bridge sheet",
+}
+
+
+def _need(ref: Reference, *names: str, unit: str) -> None:
+    missing = [n for n in names if getattr(ref, n) is None]
+    if missing:
+        what = " and ".join(_REFERENCE_LABELS[n] for n in missing)
+        msg = f"{what}, which a value in {unit} needs (or a dimensionless value)"
+        raise ConversionError(msg)
+
+
+@dataclass(frozen=True)
+class Param:
+    """A study parameter: ``kind`` is float, int, choice, list, text or fraction (a number, or 1/6 and the like).
+
+    ``units``: allowed units, the first the default; ``low``/``high`` bound the
+    dimensionless value (``open_low``/``open_high`` exclude the bound);
+    ``gridable``: may be varied on the Grid and Cases sheets; ``column``: a
+    column of the case table.
+    """
+
+    name: str
+    sheet: str
+    symbol: str
+    kind: str
+    default: object
+    note: str
+    units: tuple[str, ...] = ("–",)
+    low: float | None = None
+    high: float | None = None
+    open_low: bool = False
+    open_high: bool = False
+    choices: tuple[str, ...] = ()
+    gridable: bool = False
+    column: bool = True
+    allow_infinite: bool = False
+    required: bool = False
+    extra: dict[str, object] = field(default_factory=dict, compare=False, hash=False)
+
+    def range_text(self) -> str:
+        if self.kind == "choice":
+            return ", ".join(self.choices)
+        if self.low is None and self.high is None:
+            return "any"
+        lo = "" if self.low is None else f"{self.low:g} {'<' if self.open_low else '≤'} "
+        hi = "" if self.high is None else f" {'<' if self.open_high else '≤'} {self.high:g}"
+        inf = " (or inf)" if self.allow_infinite else ""
+        return f"{lo}{self.symbol}{hi}{inf}"
+
+
+PARAMS: tuple[Param, ...] = (
+    # ---------------------------------------------------------------- Study
+    Param("study_name", "Study", "name", "text", "study", "short name; results go to out/<name>/ (letters, digits, - and _)", required=True, column=False),
+    Param("title", "Study", "title", "text", "", "report title", column=False),
+    Param("prepared_by", "Study", "by", "text", "", "engineer or firm, printed on the report", column=False),
+    Param("description", "Study", "notes", "text", "", "what the study is for", column=False),
+    # --------------------------------------------------------------- Bridge
+    Param("span_ratio", "Bridge", "a", "float", 0.8, "side span over centre span (the seed: 0.8, spans 4:5:4)", low=0.0, high=3.0, open_low=True, gridable=True),
+    Param("side_panels", "Bridge", "n", "int", 3, "panels in each side span (masses: n − 1 per side span)", low=1, high=200, gridable=True),
+    Param("center_panels", "Bridge", "m", "int", 4, "panels in the centre span (masses: m − 1); 7 masses = n 3, m 4", low=1, high=200, gridable=True),
+    Param("damping_ratio", "Bridge", "c/c_cr", "float", 0.0, "bridge damping in the fundamental mode (the seed: 0 and 0.01)", low=0.0, high=0.5, open_high=True, gridable=True),
+    Param("damping_model", "Bridge", "C", "choice", "mass", "mass: C = 2ζω₁M (the seed's); rayleigh: ζ in modes 1 and 2", choices=("mass", "rayleigh"), gridable=True),
+    Param("center_span", "Bridge", "L", "float", None, "centre span length; needed only for speeds or spacings in physical units", units=("ft", "m"), low=0.0, open_low=True, column=False),
+    Param("center_span_weight", "Bridge", "W_b", "float", None, "weight of the centre span; needed only for vehicle weights in kips or kN", units=("kips", "kN"), low=0.0, open_low=True, column=False),
+    Param("fundamental_frequency", "Bridge", "f_b", "float", None, "fundamental frequency of the bridge; needed only for speeds or frequencies in physical units", units=("Hz",), low=0.0, open_low=True, column=False),
+    # -------------------------------------------------------------- Vehicle
+    Param("axles", "Vehicle", "axles", "choice", "1", "1: single axle; 2: the seed's two-axle unit (equal axle loads); 3: tractor-trailer (Table 4)", choices=("1", "2", "3"), gridable=True),
+    Param("speed_parameter", "Vehicle", "α", "float", 0.15, "α = V·T_b/(2L) (the seed: 0.075 to 0.18); or a speed in mph, km/h, ft/s, m/s", units=("α", "mph", "km/h", "ft/s", "m/s"), low=0.0, high=2.0, open_low=True, gridable=True),
+    Param("weight_ratio", "Vehicle", "W/W_b", "float", 0.175, "vehicle weight over the centre span's weight (the seed: 0.175 and 0.3); or a weight in kips or kN", units=("W/W_b", "kips", "kN"), low=0.0, high=5.0, open_low=True, gridable=True),
+    Param("frequency_ratio", "Vehicle", "f_v/f_b", "float", 1.0, "the axle's frequency on a single spring: the tires if μ = inf, tires and suspension in series if μ = 0 (the seed: 0.5 to 1.5)", units=("f/f_b", "Hz"), low=0.0, high=20.0, open_low=True, gridable=True),
+    Param("tire_frequency_ratio", "Vehicle", "f_t/f_b", "float", None, "tire frequency; needed when 0 < μ < inf (the seed, Art. 22: 1.0)", units=("f/f_b", "Hz"), low=0.0, high=20.0, open_low=True, gridable=True),
+    Param("series_frequency_ratio", "Vehicle", "f_ts/f_b", "float", None, "tires and suspension in series; needed when 0 < μ < inf; below f_t/f_b (Art. 22: 0.6)", units=("f/f_b", "Hz"), low=0.0, high=20.0, open_low=True, gridable=True),
+    Param("friction_coefficient", "Vehicle", "μ", "float", math.inf, "interleaf friction F'/P_st: inf never slips, 0 always slips (the seed: 0.12 to 0.28)", low=0.0, allow_infinite=True, gridable=True),
+    Param("initial_force_ratio", "Vehicle", "P(0)/P_st", "float", 1.0, "interaction force as each axle enters (1: smoothly moving; Art. 22: 0.70)", low=0.0, high=3.0, gridable=True),
+    Param("initial_friction_ratio", "Vehicle", "F(0)/P_st", "float", 0.0, "friction force as the axle enters; at most μ in size", low=-5.0, high=5.0, gridable=True),
+    Param("axle_spacing_ratios", "Vehicle", "s = ℓ/L", "list", None, "axle spacings front to back, e.g. 0.3 (two axles) or 0.15; 0.3 (three); or in ft or m", units=("ℓ/L", "ft", "m"), low=0.0, open_low=True, high=10.0, gridable=True),
+    Param("tractor_index", "Vehicle", "i1", "float", 1.0, "dynamic index of the tractor (two- and three-axle units; 1: axles independent)", low=0.0, high=5.0, open_low=True, gridable=True),
+    Param("trailer_index", "Vehicle", "i2", "float", 1.0, "dynamic index of the trailer (three-axle units)", low=0.0, high=5.0, open_low=True, gridable=True),
+    # --------------------------------------------------------------- Solver
+    Param("steps", "Solver", "N", "int", 600, "time steps over the front axle's crossing (the seed: 400, 600, 800)", low=2, high=500000, gridable=True),
+    Param("newmark_beta", "Solver", "β", "fraction", 0.25, "Newmark's β: 1/4 unconditionally stable (default), 1/6 linear acceleration (the seed)", low=0.0, high=0.5, open_low=True, gridable=True),
+    Param("friction_rule", "Solver", "rule", "choice", "exact", "exact: return mapping of the slider; seed: the four-case rule of Art. 9.2", choices=("exact", "seed"), gridable=True),
+    Param("maxima_sampling", "Solver", "sampling", "choice", "every step", "every step, or the seed's every N/100 steps (Art. 17)", choices=("every step", "every N/100 steps")),
+    Param("free_vibration", "Solver", "t_free/T_b", "float", 0.0, "free vibration after the last axle leaves, in fundamental periods", low=0.0, high=100.0),
+    # -------------------------------------------------------------- Outputs
+    Param("effects", "Outputs", "effects", "text", "all", "effects to report: all, or a list such as Dc; Mc; M2; R2 (D1 Dc D4 M1 M2 Mc M3 M4 R1-R4)", column=False),
+    Param("keep_histories", "Outputs", "histories", "choice", "all", "which cases keep full histories: all, none, or those listed below", choices=("all", "none", "listed"), column=False),
+    Param("history_cases", "Outputs", "cases", "list", None, "case numbers (1, 2, …) whose histories are kept when keep_histories is listed", low=1, column=False),
+    Param("code_allowances", "Outputs", "codes", "text", "AASHTO Standard; AASHTO LRFD", "impact allowances the report compares with: AASHTO Standard; AASHTO LRFD", column=False),
+)
+BY_NAME = {p.name: p for p in PARAMS}
+SHEETS = ("Study", "Bridge", "Vehicle", "Solver", "Outputs")
+EFFECT_NAMES = ("D1", "Dc", "D4", "M1", "M2", "Mc", "M3", "M4", "R1", "R2", "R3", "R4")
+CODE_CHOICES = ("AASHTO Standard", "AASHTO LRFD")
+
+
+def case_columns() -> tuple[str, ...]:
+    """The parameter columns of the case table, in declaration order."""
+    return tuple(p.name for p in PARAMS if p.column)
