@@ -119,7 +119,9 @@ def _parameter_sheet(wb: Workbook, sheet: str) -> None:
         ws.cell(row=row, column=1, value=p.name).font = HEADER_FONT
         value = ws.cell(row=row, column=2, value=_default_text(p))
         value.fill = INPUT_FILL
+        value.alignment = Alignment(horizontal="center")
         unit = ws.cell(row=row, column=3, value=p.units[0])
+        unit.alignment = Alignment(horizontal="center")
         if len(p.units) > 1:
             unit.fill = INPUT_FILL
             _list_validation(ws, '"' + ",".join(p.units) + '"', f"C{row}", f"unit of {p.name}")
@@ -173,6 +175,14 @@ def _cases_sheet(wb: Workbook) -> None:
     ws.freeze_panes = "B2"
 
 
+def _printable(ws: Worksheet) -> None:
+    """Print on landscape pages one sheet wide, as long as needed."""
+    ws.page_setup.orientation = "landscape"
+    ws.sheet_properties.pageSetUpPr.fitToPage = True
+    ws.page_setup.fitToWidth = 1
+    ws.page_setup.fitToHeight = 0
+
+
 def build_template() -> Workbook:
     """The blank study workbook with its instructions, parameter sheets, grid, cases and lists."""
     wb = Workbook()
@@ -189,6 +199,8 @@ def build_template() -> Workbook:
         _parameter_sheet(wb, sheet)
     _grid_sheet(wb, refs)
     _cases_sheet(wb)
+    for name in wb.sheetnames:
+        _printable(wb[name])
     # keep the hidden Lists sheet last
     wb.move_sheet("Lists", offset=len(wb.sheetnames) - 1 - wb.sheetnames.index("Lists"))
     return wb
