@@ -14,7 +14,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/studytool demo
+	$(BIN)/studytool run studies/quickstart.xlsx --out out
 
 test: $(STAMP)
 	$(BIN)/python -m pytest

@@ -56,6 +56,102 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     return 0
 
 
+class _ProgressPrinter:
+    """A progress line on a terminal; plain lines every 10 s (and at the end) in a log."""
+
+    def __init__(self, stream=sys.stderr) -> None:  # type: ignore[no-untyped-def]
+        self.stream = stream
+        self.tty = stream.isatty()
+        self.last = -1e9
+        self.start_done: int | None = None
+
+    def __call__(self, done: int, failed: int, total: int, elapsed: float) -> None:
+        if self.start_done is None:
+            self.start_done = done
+        fresh = done - self.start_done
+        rate = fresh / elapsed if elapsed > 0 else 0.0
+        eta = (total - done) / rate if rate > 0 else float("nan")
+        eta_text = "–" if eta != eta else f"{int(eta) // 3600}:{int(eta) % 3600 // 60:02d}:{int(eta) % 60:02d}"
+        line = f"{done}/{total} cases done, {failed} failed, {rate:.0f} cases/s, ETA {eta_text}"
+        if self.tty:
+            width = 30
+            filled = int(width * done / total) if total else width
+            self.stream.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {line}   ")
+            if done >= total:
+                self.stream.write("\n")
+            self.stream.flush()
+        elif elapsed - self.last >= 10 or done >= total:
+            self.last = elapsed
+            print(f"[{elapsed:7.1f} s] {line}", file=self.stream, flush=True)
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from studytool.errors import StudySheetError
+    from studytool.study.runner import RunOptions, run_study
+    from studytool.study.sheet import load_study
+
+    try:
+        spec, cases = load_study(args.workbook)
+    except StudySheetError as exc:
+        print(f"{args.workbook}: {len(exc.problems)} problem(s); nothing was run", file=sys.stderr)
+        for line in exc.problems:
+            print(f"  {line}", file=sys.stderr)
+        return 1
+    out = Path(args.out) / spec.name
+    options = RunOptions(jobs=args.jobs, backend=args.backend, scheduler=args.scheduler,
+                         retry_failed=args.retry_failed, wait=args.wait)  # fmt: skip
+    if args.scheduler and args.backend != "dask":
+        print("studytool: --scheduler: found an address with --backend " + args.backend + "; expected --backend dask", file=sys.stderr)
+        return 2
+    print(f"study '{spec.name}': {spec.case_count} cases → {out}", file=sys.stderr)
+    from studytool.study.runner import RunInterrupted
+
+    try:
+        summary = run_study(spec, cases, out, options, progress=_ProgressPrinter())
+    except RunInterrupted as exc:
+        print(f"\nstudytool: {exc}", file=sys.stderr)
+        return 130
+    print(
+        f"{summary.total} cases: {summary.computed} computed, {summary.reused} reused from the store, "
+        f"{summary.failed} failed ({summary.elapsed:.1f} s); results in {out}/cases.csv"
+    )
+    _print_governing(out / "cases.parquet")
+    if not args.no_report:
+        print("report: the report builder is not part of this version; the results are in cases.csv and cases.parquet")
+    return 1 if summary.failed else 0
+
+
+FAMILIES = (
+    ("deflection", ("D1", "Dc", "D4")),
+    ("positive moment", ("M1", "Mc", "M4")),
+    ("negative moment", ("M2", "M3")),
+    ("reaction", ("R1", "R2", "R3", "R4")),
+)
+
+
+def _print_governing(parquet: Path) -> None:
+    """The largest amplification factor of each effect family, with its case."""
+    import pandas as pd
+
+    table = pd.read_parquet(parquet)
+    ok = table[table.status == "ok"]
+    if ok.empty:
+        return
+    print("largest amplification factors:")
+    for family, names in FAMILIES:
+        best = max(((ok[f"{n}_af"].max(), n) for n in names), key=lambda t: t[0])
+        case = int(ok.loc[ok[f"{best[1]}_af"].idxmax(), "case"])
+        print(f"  {family:<16} A.F. = {best[0]:.3f}  ({best[1]}, case {case})")
+
+
+def _cmd_status(args: argparse.Namespace) -> int:
+    from studytool.study.runner import status
+
+    counts = status(args.folder)
+    print(f"{args.folder}: {counts['cases']} cases — {counts['ok']} done, {counts['failed']} failed, {counts['pending']} pending")
+    return 0
+
+
 def _cmd_demo(args: argparse.Namespace) -> int:
     from studytool.examples import seed_reference_case
 
@@ -83,6 +179,19 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("validate", help="check a study workbook and list every problem")
     p.add_argument("workbook", metavar="STUDY.xlsx")
     p.set_defaults(func=_cmd_validate)
+    p = sub.add_parser("run", help="run every case of a study (resumes where a previous run stopped)")
+    p.add_argument("workbook", metavar="STUDY.xlsx")
+    p.add_argument("--jobs", type=int, default=None, help="worker processes (default: all cores)")
+    p.add_argument("--backend", default="loky", choices=("loky", "dask", "sequential"), help="where the chunks run")
+    p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT", help="an existing Dask scheduler")
+    p.add_argument("--out", default="out", metavar="DIR", help="parent folder of the study's results (default: out)")
+    p.add_argument("--retry-failed", action="store_true", help="compute the failed cases again")
+    p.add_argument("--wait", action="store_true", help="wait for another run of the same study instead of refusing")
+    p.add_argument("--no-report", action="store_true", help="do not build the report at the end")
+    p.set_defaults(func=_cmd_run)
+    p = sub.add_parser("status", help="counts of done, failed and pending cases of a study's results")
+    p.add_argument("folder", metavar="out/STUDY")
+    p.set_defaults(func=_cmd_status)
     p = sub.add_parser("demo", help="run the seed's reference case and print its amplification factors")
     p.set_defaults(func=_cmd_demo)
     return parser

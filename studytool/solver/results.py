@@ -83,8 +83,9 @@ class CrossingResult:
             msg = f"effect {name!r}: not among this result's effects {', '.join(self.effect_names)}"
             raise KeyError(msg) from None
 
-    def _sampled(self) -> np.ndarray:
-        return np.arange(0, self.time.size, self.sampling)
+    def _sampled(self) -> slice:
+        """The sampled steps (a slice, so that sampled histories are views)."""
+        return slice(0, None, self.sampling)
 
     def maxima(self) -> dict[str, EffectMaximum]:
         """Maximum static and dynamic value, A.F., ξ and impact factor of every effect."""
@@ -103,10 +104,10 @@ class CrossingResult:
         with np.errstate(divide="ignore", invalid="ignore"):
             af = np.where(gsm > 0, gdm / gsm, np.nan)
             impact = np.where(gsm > 0, np.abs(dy).max(axis=0) / gsm - 1.0, np.nan)
-        xi = self.xi
+        xi = self.xi[idx]
         rows = zip(
             self.effect_names, sense.tolist(), gsm.tolist(), gdm.tolist(), af.tolist(),
-            xi[idx[i_dy]].tolist(), xi[idx[i_st]].tolist(), impact.tolist(), strict=True,
+            xi[i_dy].tolist(), xi[i_st].tolist(), impact.tolist(), strict=True,
         )  # fmt: skip
         out = {row[0]: EffectMaximum(*row) for row in rows}
         self._cache["maxima"] = out
@@ -127,7 +128,7 @@ class CrossingResult:
     def interaction_xi(self) -> FloatArray:
         """ξ of the maximum interaction force of each axle."""
         idx = self._sampled()
-        return self.xi[idx[np.argmax(self.interaction[idx], axis=0)]]
+        return self.xi[idx][np.argmax(self.interaction[idx], axis=0)]
 
     def normalised(self, name: str) -> tuple[FloatArray, FloatArray]:
         """Dynamic and static history over the magnitude of the maximum static value |Γ_sm| (signs kept, as Table 1)."""

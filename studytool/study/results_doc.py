@@ -22,9 +22,37 @@ coefficient as `inf`.
 """
 
 
+RESULTS_COLUMNS = r"""
+## Results columns (`cases.csv`, `cases.parquet`)
+
+After the inputs, `studytool run` adds these columns. Maxima are taken over every
+step, or over every N/100-th step where the study asks for the seed's sampling; each
+effect in the sense of its static maximum (M2 and M3 hogging). Static and dynamic
+maxima are normalised as the seed's Table 5: deflections by W·L³/EI, moments by
+W·L, reactions by W (W the vehicle's weight, L the centre span, EI its flexural
+rigidity), signed (hogging moments negative).
+
+| column | meaning |
+|---|---|
+| `status` | `ok`, `failed` (the case raised or killed its worker: see `error`), or `pending` |
+| `error` | the error of a failed case, with its type |
+| `fundamental_period` | T_b of the bridge model, in √(ρL⁴/EI) |
+| `time_step` | Δt, in √(ρL⁴/EI) |
+| `steps_run` | steps integrated (N, plus the steps while the rear axles are on the bridge) |
+| `P1_af`, `P2_af`, `P3_af` | A.F. of each axle's interaction force, max P / P_st (blank for absent axles) |
+| `P1_xi`, `P2_xi`, `P3_xi` | ξ of that maximum |
+| `<E>_static_max` | maximum static value Γ_sm of effect E (D1, Dc, D4, M1, M2, Mc, M3, M4, R1-R4) |
+| `<E>_dynamic_max` | maximum dynamic value of E, in the same sense |
+| `<E>_af` | amplification factor, max dynamic / max static |
+| `<E>_xi` | ξ, the front axle's position over the bridge length at the dynamic maximum (above 1 while rear axles are on) |
+| `<E>_impact` | impact factor I = max\|Λ_d\| − 1, Λ_d = Γ_d/Γ_sm (the truss seed's definition) |
+"""
+
+
 def results_markdown() -> str:
     lines = [RESULTS_HEAD.rstrip("\n")]
     for p in PARAMS:
         if p.column:
             lines.append(f"| `{p.name}` | {p.symbol} | {p.note} |")
+    lines.append(RESULTS_COLUMNS.rstrip("\n"))
     return "\n".join(lines) + "\n"

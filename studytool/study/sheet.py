@@ -44,6 +44,7 @@ MAX_UNPACKED_BYTES = 200 * 1024 * 1024
 MAX_ROWS = 10000
 MAX_COLUMNS = 200
 MAX_GRID_VALUES = 100000
+MAX_HISTORIES_ALL = 500  # full histories of every case only for studies up to this size
 SOLVER_VERSION = f"{__version__}/1"  # part of every case id: a new solver recomputes
 NAME_RE = re.compile(r"^[A-Za-z0-9_-]{1,64}$")
 
@@ -691,6 +692,12 @@ def load_study(path: str | Path) -> tuple[StudySpec, pd.DataFrame]:
     if reader.problems.items:
         raise StudySheetError(reader.problems.items)
 
+    if hist == "all" and len(combos) > MAX_HISTORIES_ALL:
+        reader.problems.add(
+            reader.source["keep_histories"], f"all with {len(combos):,} cases",
+            f"listed or none for more than {MAX_HISTORIES_ALL} cases (a full history takes about 120 kB)", raw=True,
+        )  # fmt: skip
+        raise StudySheetError(reader.problems.items)
     records = []
     seen_ids: set[str] = set()
     for vals, _, label in combos:

@@ -13,6 +13,7 @@ masses on its supports (Art. 5.4), which gives the special cases.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 
@@ -247,7 +248,7 @@ class HighwayVehicle:
 
     def offsets(self) -> FloatArray:
         """Distance of each axle behind the front axle [length]."""
-        return np.concatenate([[0.0], np.cumsum(self.axle_spacings)])
+        return np.array([0.0, *itertools.accumulate(self.axle_spacings)])
 
     def system(self, gravity: float) -> VehicleSystem:
         """The numeric system for the solver, with gravity g [length/time²] in the same units."""

@@ -1,0 +1,148 @@
+"""End-to-end batch benchmark: `python benchmarks/batch.py [--cases 10000] [--jobs 2]`.
+
+A single-axle speed × weight × frequency grid written as a study workbook,
+validated, run by the batch runner (loky, 2 workers, pool start-up included)
+and tabulated. Prints the time of each phase, cases per second and the peak
+memory of the parent and of the largest worker, and adds them to
+benchmarks/results.json under "batch".
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import shutil
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+from openpyxl import load_workbook
+
+import studytool.study.runner as runner_module
+from studytool.study import template as tpl
+from studytool.study.runner import RunOptions, run_study
+from studytool.study.sheet import load_study
+
+HERE = Path(__file__).parent
+
+
+def grid_sizes(cases: int) -> tuple[int, int, int]:
+    """α × W/W_b × f_v/f_b counts whose product is ``cases`` (10,000 = 25 × 20 × 20)."""
+    if cases == 10000:
+        return 25, 20, 20
+    if cases == 100000:
+        return 100, 40, 25
+    n = round(cases ** (1 / 3))
+    return max(1, cases // (n * n)), n, n
+
+
+def write_study(path: Path, cases: int) -> None:
+    a, w, f = grid_sizes(cases)
+    tpl.write_template(path)
+    wb = load_workbook(path)
+    ws = wb["Outputs"]
+    for row in range(tpl.FIRST_ROW, ws.max_row + 1):
+        if ws.cell(row=row, column=1).value == "keep_histories":
+            ws.cell(row=row, column=2).value = "none"
+    ws = wb["Study"]
+    ws.cell(row=tpl.FIRST_ROW, column=2).value = "batch"
+    g = wb["Grid"]
+    g.cell(row=tpl.GRID_CONFIRM_ROW, column=2).value = "yes"
+    rows = (("speed_parameter", 0.05, 0.20, a), ("weight_ratio", 0.05, 0.40, w), ("frequency_ratio", 0.5, 1.5, f))
+    for i, (name, lo, hi, n) in enumerate(rows):
+        r = tpl.GRID_HEADER_ROW + 1 + i
+        g.cell(row=r, column=1).value = name
+        g.cell(row=r, column=2).value = "; ".join(f"{lo + (hi - lo) * k / max(1, n - 1):.6g}" for k in range(n))
+    wb.save(path)
+
+
+class WorkerMemory:
+    """Samples the resident memory of this process's children (the workers) from /proc."""
+
+    def __init__(self) -> None:
+        self.peak_kb = 0
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+
+    def _run(self) -> None:
+        me = str(os.getpid())
+        while not self._stop.is_set():
+            for status in Path("/proc").glob("[0-9]*/status"):
+                try:
+                    text = status.read_text()
+                except OSError:
+                    continue
+                fields = dict(line.split(":", 1) for line in text.splitlines() if ":" in line)
+                if fields.get("PPid", "").strip() == me and "VmRSS" in fields:
+                    self.peak_kb = max(self.peak_kb, int(fields["VmRSS"].split()[0]))
+            self._stop.wait(0.2)
+
+    def __enter__(self) -> WorkerMemory:
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._stop.set()
+        self._thread.join()
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--cases", type=int, default=10000)
+    parser.add_argument("--jobs", type=int, default=2)
+    args = parser.parse_args()
+    work = Path(tempfile.mkdtemp(prefix="studytool-batch-"))
+    try:
+        book = work / "batch.xlsx"
+        write_study(book, args.cases)
+        tables = {"s": 0.0}
+        write_tables = runner_module.write_tables
+
+        def timed_tables(*a, **kw):  # type: ignore[no-untyped-def]
+            t = time.perf_counter()
+            out = write_tables(*a, **kw)
+            tables["s"] += time.perf_counter() - t
+            return out
+
+        runner_module.write_tables = timed_tables
+        t0 = time.perf_counter()
+        spec, cases = load_study(book)
+        t1 = time.perf_counter()
+        with WorkerMemory() as workers:
+            summary = run_study(spec, cases, work / "out" / "batch", RunOptions(jobs=args.jobs, backend="loky"))
+        t2 = time.perf_counter()
+        parent = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+        child = workers.peak_kb / 1024
+        figures = {
+            "cases": summary.total,
+            "jobs": args.jobs,
+            "load_and_expand_s": t1 - t0,
+            "solver_phase_s": t2 - t1 - tables["s"],
+            "tables_s": tables["s"],
+            "end_to_end_s": t2 - t0,
+            "cases_per_second": summary.total / (t2 - t1 - tables["s"]),
+            "failed": summary.failed,
+            "peak_memory_parent_mb": parent,
+            "peak_memory_largest_worker_mb": child,
+        }
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    print(f"{figures['cases']:,} cases on {args.jobs} workers: sheet → cases {figures['load_and_expand_s']:.1f} s, "
+          f"solver phase (pool start-up, runs, chunk files) {figures['solver_phase_s']:.1f} s "
+          f"({figures['cases_per_second']:.0f} cases/s), tables {figures['tables_s']:.1f} s, "
+          f"end to end {figures['end_to_end_s']:.1f} s; peak memory {parent:.0f} MB parent, "
+          f"{child:.0f} MB largest worker; {figures['failed']} failed")  # fmt: skip
+    results_path = HERE / "results.json"
+    results = json.loads(results_path.read_text()) if results_path.exists() else {}
+    results.setdefault("batch", {})[str(figures["cases"])] = figures
+    tmp = results_path.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps(results, indent=2) + "\n", encoding="utf-8")
+    tmp.replace(results_path)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

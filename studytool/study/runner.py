@@ -1,0 +1,367 @@
+"""The batch runner: a study's cases in parallel chunks, resumable and failure-proof.
+
+`run_study` skips the cases already in the store, runs the rest in chunks with
+joblib (loky processes by default, the Dask backend on a cluster, or in this
+process), writes each finished chunk atomically as it arrives, and at the end
+writes `cases.csv`, `cases.parquet` and `manifest.json`. A case that raises
+becomes a row with status `failed` and its error. A worker process that dies
+is replaced: its chunk is retried once in a fresh process, then its cases one
+by one, so that only the case that kills its worker is marked failed. Results
+depend only on each case's inputs: they are identical whatever the number of
+jobs, the chunking or the backend.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import time
+from collections.abc import Callable, Iterable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from studytool.errors import StudytoolError
+from studytool.study.cases import run_case
+from studytool.study.params import EFFECT_NAMES, case_columns
+from studytool.study.sheet import SOLVER_VERSION, StudySpec
+from studytool.study.store import ResultStore, atomic_write_bytes
+
+MAX_AXLES = 3
+FAULTS_ENV = "STUDYTOOL_FAULT_INJECTION"  # testing aid: {"case number": "raise" | "exit"}
+TRACE_ENV = "STUDYTOOL_TRACE"  # testing aid: a file that receives the id of every case computed
+
+Progress = Callable[[int, int, int, float], None]  # done, failed, total, elapsed seconds
+
+
+class RunInterrupted(StudytoolError):
+    """The run was stopped (Ctrl-C); what finished is saved."""
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """jobs: worker processes (None: all cores); backend: loky, dask or sequential; scheduler:
+    a Dask scheduler address (None with dask: a local cluster); chunk_size: cases per task
+    (None: chosen from the number of cases and jobs); retry_failed: run failed cases again;
+    wait: wait for another run's lock instead of refusing."""
+
+    jobs: int | None = None
+    backend: str = "loky"
+    scheduler: str | None = None
+    chunk_size: int | None = None
+    retry_failed: bool = False
+    wait: bool = False
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    """What a run did: cases in the study, computed now, reused from the store, failed."""
+
+    total: int
+    computed: int
+    reused: int
+    failed: int
+    elapsed: float
+    out_dir: str
+
+
+def result_columns() -> list[str]:
+    """Result columns of `cases.csv` after the inputs (documented in docs/results.md)."""
+    cols = ["status", "error", "fundamental_period", "time_step", "steps_run"]
+    for i in range(1, MAX_AXLES + 1):
+        cols += [f"P{i}_af", f"P{i}_xi"]
+    for name in EFFECT_NAMES:
+        cols += [f"{name}_static_max", f"{name}_dynamic_max", f"{name}_af", f"{name}_xi", f"{name}_impact"]
+    return cols
+
+
+# ---------------------------------------------------------------- workers
+def _summary(record: dict[str, object], result) -> dict[str, object]:  # type: ignore[no-untyped-def]
+    row: dict[str, object] = {"status": "ok", "error": ""}
+    row["fundamental_period"] = float(result.periods[0])
+    row["time_step"] = float(result.time_step)
+    row["steps_run"] = int(result.time.size - 1)
+    paf, pxi = result.interaction_amplification(), result.interaction_xi()
+    for i in range(MAX_AXLES):
+        row[f"P{i + 1}_af"] = float(paf[i]) if i < paf.size else math.nan
+        row[f"P{i + 1}_xi"] = float(pxi[i]) if i < pxi.size else math.nan
+    # The study's bridge has L = EI = 1 (centre span, its flexural rigidity), so the seed's
+    # normalisations W·L³/EI (deflections), W·L (moments) and W (reactions) all divide by W.
+    weight = float(result.static_loads.sum())
+    for name, m in result.maxima().items():
+        row[f"{name}_static_max"] = m.sense * m.max_static / weight
+        row[f"{name}_dynamic_max"] = m.sense * m.max_dynamic / weight
+        row[f"{name}_af"] = m.amplification_factor
+        row[f"{name}_xi"] = m.xi
+        row[f"{name}_impact"] = m.impact_factor
+    return row
+
+
+def _history(result) -> dict[str, np.ndarray]:  # type: ignore[no-untyped-def]
+    return {
+        "xi": result.xi,
+        "time": result.time,
+        "effects": np.array(result.effect_names),
+        "dynamic": result.dynamic,
+        "static": result.static,
+        "interaction": result.interaction,
+        "static_loads": result.static_loads,
+        "periods": result.periods,
+    }
+
+
+def run_chunk(records: list[dict[str, object]], settings: dict[str, object]) -> list[tuple[dict[str, object], dict[str, np.ndarray] | None]]:
+    """Run a chunk of cases in this process; every case gives a row, failed or not."""
+    from threadpoolctl import threadpool_limits
+
+    faults = settings.get("faults") or {}
+    trace = settings.get("trace")
+    out = []
+    with threadpool_limits(limits=1):
+        for record in records:
+            base = {k: record[k] for k in ("case_id", "case")}
+            fault = faults.get(str(record["case"]))
+            if trace:
+                with open(trace, "a", encoding="utf-8") as fh:
+                    fh.write(f"{record['case_id']}\n")
+            try:
+                if fault == "exit":
+                    os._exit(17)
+                if fault == "raise":
+                    msg = "injected fault"
+                    raise RuntimeError(msg)
+                result = run_case(record, str(settings["maxima_sampling"]), float(settings["free_vibration"]))  # type: ignore[arg-type]
+                row = {**base, **_summary(record, result)}
+                hist = _history(result) if record["case_id"] in settings["histories"] else None  # type: ignore[operator]
+            except Exception as exc:  # noqa: BLE001 - a failing case never kills the batch
+                row = {**base, "status": "failed", "error": f"{type(exc).__name__}: {exc}"}
+                hist = None
+            out.append((row, hist))
+    return out
+
+
+# -------------------------------------------------------------- execution
+def _is_worker_death(exc: BaseException) -> bool:
+    names = {type(e).__name__ for e in (exc, exc.__cause__, exc.__context__) if e is not None}
+    return bool(names & {"TerminatedWorkerError", "BrokenProcessPool", "KilledWorker"})
+
+
+def _isolated(records: list[dict[str, object]], settings: dict[str, object]):  # type: ignore[no-untyped-def]
+    """Run a chunk in a fresh worker process; None if the process died."""
+    from joblib.externals.loky import get_reusable_executor
+
+    executor = get_reusable_executor(max_workers=1, reuse=False)
+    try:
+        return executor.submit(run_chunk, records, settings).result()
+    except Exception as exc:
+        if _is_worker_death(exc):
+            return None
+        raise
+
+
+def _recover(records: list[dict[str, object]], settings: dict[str, object]):  # type: ignore[no-untyped-def]
+    """A chunk whose worker died: retry it once, then case by case; a case that kills its worker fails."""
+    result = _isolated(records, settings)
+    if result is not None:
+        return result
+    out = []
+    for record in records:
+        single = _isolated([record], settings)
+        if single is None:
+            row = {"case_id": record["case_id"], "case": record["case"], "status": "failed",
+                   "error": "the worker process died while computing this case (twice)"}  # fmt: skip
+            single = [(row, None)]
+        out.extend(single)
+    return out
+
+
+def _parallel_results(chunks: list[list[dict[str, object]]], settings: dict[str, object], options: RunOptions,
+                      jobs: int) -> Iterable[tuple[int, list]]:  # fmt: skip
+    """(chunk index, results) as chunks finish, on the chosen backend."""
+    from joblib import Parallel, delayed
+
+    if options.backend == "sequential":
+        for i, chunk in enumerate(chunks):
+            yield i, run_chunk(chunk, settings)
+        return
+
+    def tagged(i: int, chunk: list[dict[str, object]]):  # type: ignore[no-untyped-def]
+        return i, run_chunk(chunk, settings)
+
+    pending = dict(enumerate(chunks))
+    try:
+        runner = Parallel(n_jobs=jobs, backend=options.backend if options.backend == "loky" else None,
+                          return_as="generator_unordered", batch_size=1)  # fmt: skip
+        for i, res in runner(delayed(tagged)(i, c) for i, c in list(pending.items())):
+            pending.pop(i)
+            yield i, res
+    except Exception as exc:
+        if not _is_worker_death(exc):
+            raise
+        for i, chunk in list(pending.items()):
+            yield i, _recover(chunk, settings)
+
+
+def _chunks(records: list[dict[str, object]], size: int) -> list[list[dict[str, object]]]:
+    return [records[i : i + size] for i in range(0, len(records), size)]
+
+
+def _history_ids(spec: StudySpec, cases: pd.DataFrame) -> set[str]:
+    if spec.keep_histories == "all":
+        return set(cases.case_id)
+    if spec.keep_histories == "listed":
+        wanted = set(spec.history_cases)
+        return set(cases.case_id[cases.case.isin(wanted)])
+    return set()
+
+
+def _records(cases: pd.DataFrame) -> list[dict[str, object]]:
+    cols = ["case_id", "case", *case_columns()]
+    return [dict(zip(cols, row, strict=True)) for row in cases[cols].itertuples(index=False, name=None)]
+
+
+def write_tables(store: ResultStore, cases: pd.DataFrame, rows: dict[str, dict[str, object]]) -> pd.DataFrame:
+    """`cases.csv` and `cases.parquet`: the plan's cases in order, inputs then results."""
+    results = pd.DataFrame.from_records(
+        [rows.get(cid, {"case_id": cid, "status": "pending", "error": ""}) for cid in cases.case_id]
+    )
+    for col in result_columns():
+        if col not in results:
+            results[col] = np.nan if col not in ("status", "error") else ""
+    table = cases.merge(results[["case_id", *result_columns()]], on="case_id", how="left")
+    table["error"] = table["error"].fillna("")
+    for col in ("tire_frequency_ratio", "series_frequency_ratio"):
+        table[col] = pd.to_numeric(table[col])
+    atomic_write_bytes(store.root / "cases.csv", table.to_csv(index=False).encode("utf-8"))
+    import io
+
+    buf = io.BytesIO()
+    table.to_parquet(buf, index=False)
+    atomic_write_bytes(store.root / "cases.parquet", buf.getvalue())
+    return table
+
+
+def run_study(spec: StudySpec, cases: pd.DataFrame, out_dir: str | Path, options: RunOptions | None = None,
+              progress: Progress | None = None) -> RunSummary:  # fmt: skip
+    """Run every case of a validated study not already in the store under ``out_dir``."""
+    options = options or RunOptions()
+    if options.backend not in ("loky", "dask", "sequential"):
+        msg = f"--backend: found {options.backend!r}; expected loky, dask or sequential"
+        raise StudytoolError(msg)
+    jobs = options.jobs or os.cpu_count() or 1
+    if jobs < 1:
+        msg = f"--jobs: found {jobs}; expected 1 or more worker processes"
+        raise StudytoolError(msg)
+    store = ResultStore(Path(out_dir))
+    t0 = time.perf_counter()
+    with store.locked(wait=options.wait):
+        store.write_json("study.json", {**asdict(spec), "solver_version": SOLVER_VERSION})
+        atomic_write_bytes(store.root / "plan.csv", cases.to_csv(index=False).encode("utf-8"))
+        finished = store.finished()
+        wanted = set(cases.case_id)
+        histories = _history_ids(spec, cases)
+        todo = []
+        for rec in _records(cases):
+            row = finished.get(rec["case_id"])  # type: ignore[arg-type]
+            redo = row is None or (options.retry_failed and row.get("status") == "failed")
+            missing_history = row is not None and rec["case_id"] in histories and row.get("status") == "ok" and not store.has_history(rec["case_id"])  # type: ignore[arg-type]
+            if redo or missing_history:
+                todo.append(rec)
+        reused = len(wanted) - len(todo)
+        size = options.chunk_size or max(1, min(200, math.ceil(len(todo) / (4 * jobs)) if todo else 1))
+        chunks = _chunks(todo, size)
+        settings = {
+            "maxima_sampling": spec.maxima_sampling,
+            "free_vibration": spec.free_vibration,
+            "histories": histories,
+            # testing aids, read here so that reused worker processes see them too
+            "faults": json.loads(os.environ.get(FAULTS_ENV, "") or "{}"),
+            "trace": os.environ.get(TRACE_ENV),
+        }
+        done = failed = 0
+        prior_failed = sum(1 for cid, r in finished.items() if cid in wanted and r.get("status") == "failed" and cid not in {t["case_id"] for t in todo})
+        if progress:
+            progress(reused, prior_failed, len(wanted), 0.0)
+        client = cluster = None
+        try:
+            if options.backend == "dask":
+                client, cluster = _dask_client(options, jobs)
+            context = _backend_context(options)
+            with context:
+                for _, results in _parallel_results(chunks, settings, options, jobs):
+                    for row, hist in results:
+                        if hist is not None:
+                            store.write_history(str(row["case_id"]), hist)
+                    store.write_chunk([row for row, _ in results])
+                    done += len(results)
+                    failed += sum(1 for row, _ in results if row["status"] == "failed")
+                    if progress:
+                        progress(reused + done, prior_failed + failed, len(wanted), time.perf_counter() - t0)
+        except KeyboardInterrupt:
+            msg = (
+                f"interrupted: {reused + done} of {len(wanted)} cases are saved in {store.root}; "
+                "run the same command again to resume"
+            )
+            raise RunInterrupted(msg) from None
+        finally:
+            if client is not None:
+                client.close()
+            if cluster is not None:
+                cluster.close()
+        rows = {cid: r for cid, r in store.finished().items() if cid in wanted}
+        table = write_tables(store, cases, rows)
+        n_failed = int((table.status == "failed").sum())
+        summary = RunSummary(len(wanted), done, reused, n_failed, time.perf_counter() - t0, str(store.root))
+        store.write_json("manifest.json", {
+            "study": spec.name, "source": spec.source, "source_sha256": spec.source_sha256,
+            "solver_version": SOLVER_VERSION, "cases": len(wanted), "ok": int((table.status == "ok").sum()),
+            "failed": n_failed, "computed_this_run": done, "reused": reused,
+            "backend": options.backend, "jobs": jobs, "finished": time.strftime("%Y-%m-%d %H:%M:%S"),
+        })  # fmt: skip
+        return summary
+
+
+def _dask_client(options: RunOptions, jobs: int):  # type: ignore[no-untyped-def]
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        msg = "--backend dask: dask.distributed is not installed; install studytool[dask]"
+        raise StudytoolError(msg) from None
+    if options.scheduler:
+        try:
+            return Client(options.scheduler, timeout="20s"), None
+        except OSError as exc:
+            msg = f"--scheduler: found {options.scheduler!r}, which does not answer ({exc}); expected a running Dask scheduler tcp://HOST:PORT"
+            raise StudytoolError(msg) from None
+    cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None)
+    return Client(cluster), cluster
+
+
+def _backend_context(options: RunOptions):  # type: ignore[no-untyped-def]
+    import contextlib
+
+    if options.backend == "dask":
+        from joblib import parallel_config
+
+        return parallel_config(backend="dask")
+    return contextlib.nullcontext()
+
+
+def status(out_dir: str | Path) -> dict[str, int]:
+    """Counts of the study's cases in the store: ok, failed, pending."""
+    store = ResultStore(Path(out_dir))
+    plan_path = store.root / "plan.csv"
+    if not plan_path.exists():
+        msg = f"{store.root}: found no plan.csv; expected the output folder of a study run (out/<study>)"
+        raise StudytoolError(msg)
+    plan = pd.read_csv(plan_path, usecols=["case_id"], dtype=str)
+    rows = store.finished()
+    counts = {"cases": len(plan), "ok": 0, "failed": 0, "pending": 0}
+    for cid in plan.case_id:
+        r = rows.get(cid)
+        key = "pending" if r is None else ("failed" if r.get("status") == "failed" else "ok")
+        counts[key] += 1
+    return counts
