@@ -109,13 +109,18 @@ def main() -> None:
             return out
 
         runner_module.write_tables = timed_tables
+        sizes = {"table_mb": 0.0}
+        cases_table = work / "out" / "batch" / "cases.parquet"
         t0 = time.perf_counter()
         spec, cases = load_study(book)
         t1 = time.perf_counter()
         with WorkerMemory() as workers:
             summary = run_study(spec, cases, work / "out" / "batch", RunOptions(jobs=args.jobs, backend="loky"))
         t2 = time.perf_counter()
-        parent = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+        parent = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # before reading the table back
+        import pandas as pd
+
+        sizes["table_mb"] = pd.read_parquet(cases_table).memory_usage(deep=True).sum() / 2**20
         child = workers.peak_kb / 1024
         figures = {
             "cases": summary.total,
@@ -128,6 +133,7 @@ def main() -> None:
             "failed": summary.failed,
             "peak_memory_parent_mb": parent,
             "peak_memory_largest_worker_mb": child,
+            "summary_table_mb": sizes["table_mb"],
         }
     finally:
         shutil.rmtree(work, ignore_errors=True)
@@ -135,7 +141,8 @@ def main() -> None:
           f"solver phase (pool start-up, runs, chunk files) {figures['solver_phase_s']:.1f} s "
           f"({figures['cases_per_second']:.0f} cases/s), tables {figures['tables_s']:.1f} s, "
           f"end to end {figures['end_to_end_s']:.1f} s; peak memory {parent:.0f} MB parent, "
-          f"{child:.0f} MB largest worker; {figures['failed']} failed")  # fmt: skip
+          f"{child:.0f} MB largest worker; the summary table itself {sizes['table_mb']:.0f} MB; "
+          f"{figures['failed']} failed")  # fmt: skip
     results_path = HERE / "results.json"
     results = json.loads(results_path.read_text()) if results_path.exists() else {}
     results.setdefault("batch", {})[str(figures["cases"])] = figures

@@ -28,7 +28,7 @@ from studytool.errors import StudytoolError
 from studytool.study.cases import run_case
 from studytool.study.params import EFFECT_NAMES, case_columns
 from studytool.study.sheet import SOLVER_VERSION, StudySpec
-from studytool.study.store import ResultStore, atomic_write_bytes
+from studytool.study.store import ResultStore, atomic_path, atomic_write_bytes
 
 MAX_AXLES = 3
 FAULTS_ENV = "STUDYTOOL_FAULT_INJECTION"  # testing aid: {"case number": "raise" | "exit"}
@@ -178,7 +178,7 @@ def _recover(records: list[dict[str, object]], settings: dict[str, object]):  # 
     return out
 
 
-def _parallel_results(chunks: list[list[dict[str, object]]], settings: dict[str, object], options: RunOptions,
+def _parallel_results(chunks: _LazyChunks, settings: dict[str, object], options: RunOptions,
                       jobs: int) -> Iterable[tuple[int, list]]:  # fmt: skip
     """(chunk index, results) as chunks finish, on the chosen backend."""
     from joblib import Parallel, delayed
@@ -191,22 +191,35 @@ def _parallel_results(chunks: list[list[dict[str, object]]], settings: dict[str,
     def tagged(i: int, chunk: list[dict[str, object]]):  # type: ignore[no-untyped-def]
         return i, run_chunk(chunk, settings)
 
-    pending = dict(enumerate(chunks))
+    pending = set(range(len(chunks)))
     try:
         runner = Parallel(n_jobs=jobs, backend=options.backend if options.backend == "loky" else None,
                           return_as="generator_unordered", batch_size=1)  # fmt: skip
-        for i, res in runner(delayed(tagged)(i, c) for i, c in list(pending.items())):
-            pending.pop(i)
+        for i, res in runner(delayed(tagged)(i, chunks[i]) for i in range(len(chunks))):
+            pending.discard(i)
             yield i, res
     except Exception as exc:
         if not _is_worker_death(exc):
             raise
-        for i, chunk in list(pending.items()):
-            yield i, _recover(chunk, settings)
+        for i in sorted(pending):
+            yield i, _recover(chunks[i], settings)
 
 
-def _chunks(records: list[dict[str, object]], size: int) -> list[list[dict[str, object]]]:
-    return [records[i : i + size] for i in range(0, len(records), size)]
+class _LazyChunks:
+    """The chunks of cases still to run, each built as a list of records only when it is dispatched."""
+
+    def __init__(self, cases: pd.DataFrame, rows: list[int], size: int) -> None:
+        self.cases, self.rows, self.size = cases, rows, size
+
+    def __len__(self) -> int:
+        return math.ceil(len(self.rows) / self.size)
+
+    def __getitem__(self, i: int) -> list[dict[str, object]]:
+        part = self.cases.iloc[self.rows[i * self.size : (i + 1) * self.size]]
+        return _records(part)
+
+    def __iter__(self):  # type: ignore[no-untyped-def]
+        return (self[i] for i in range(len(self)))
 
 
 def _history_ids(spec: StudySpec, cases: pd.DataFrame) -> set[str]:
@@ -223,24 +236,37 @@ def _records(cases: pd.DataFrame) -> list[dict[str, object]]:
     return [dict(zip(cols, row, strict=True)) for row in cases[cols].itertuples(index=False, name=None)]
 
 
-def write_tables(store: ResultStore, cases: pd.DataFrame, rows: dict[str, dict[str, object]]) -> pd.DataFrame:
-    """`cases.csv` and `cases.parquet`: the plan's cases in order, inputs then results."""
-    results = pd.DataFrame.from_records(
-        [rows.get(cid, {"case_id": cid, "status": "pending", "error": ""}) for cid in cases.case_id]
-    )
-    for col in result_columns():
-        if col not in results:
-            results[col] = np.nan if col not in ("status", "error") else ""
-    table = cases.merge(results[["case_id", *result_columns()]], on="case_id", how="left")
-    table["error"] = table["error"].fillna("")
+def write_tables(store: ResultStore, cases: pd.DataFrame) -> pd.DataFrame:
+    """`cases.csv` and `cases.parquet`: the plan's cases in order, inputs then results.
+
+    The result columns are filled in place, in plan order, straight from the chunk
+    files, so that tabulating holds little more than the table itself.
+    """
+    n = len(cases)
+    position = {cid: i for i, cid in enumerate(cases.case_id)}
+    text_cols = ("status", "error")
+    cols = result_columns()
+    data: dict[str, np.ndarray] = {c: (np.full(n, "", dtype=object) if c in text_cols else np.full(n, np.nan)) for c in cols}
+    data["status"][:] = "pending"
+    for row in store.read_rows():
+        i = position.get(str(row["case_id"]))
+        if i is None:
+            continue
+        if row.get("status") == "failed":  # a failed row carries no results: clear older ones
+            for c in cols:
+                data[c][i] = "" if c in text_cols else np.nan
+        for c in cols:
+            v = row.get(c)
+            if v is not None:
+                data[c][i] = v
+    table = pd.concat([cases.reset_index(drop=True), pd.DataFrame(data)], axis=1)
+    del data, position
     for col in ("tire_frequency_ratio", "series_frequency_ratio"):
         table[col] = pd.to_numeric(table[col])
-    atomic_write_bytes(store.root / "cases.csv", table.to_csv(index=False).encode("utf-8"))
-    import io
-
-    buf = io.BytesIO()
-    table.to_parquet(buf, index=False)
-    atomic_write_bytes(store.root / "cases.parquet", buf.getvalue())
+    with atomic_path(store.root / "cases.csv") as tmp:
+        table.to_csv(tmp, index=False)
+    with atomic_path(store.root / "cases.parquet") as tmp:
+        table.to_parquet(tmp, index=False)
     return table
 
 
@@ -260,19 +286,20 @@ def run_study(spec: StudySpec, cases: pd.DataFrame, out_dir: str | Path, options
     with store.locked(wait=options.wait):
         store.write_json("study.json", {**asdict(spec), "solver_version": SOLVER_VERSION})
         atomic_write_bytes(store.root / "plan.csv", cases.to_csv(index=False).encode("utf-8"))
-        finished = store.finished()
+        known = store.statuses()
         wanted = set(cases.case_id)
         histories = _history_ids(spec, cases)
-        todo = []
-        for rec in _records(cases):
-            row = finished.get(rec["case_id"])  # type: ignore[arg-type]
-            redo = row is None or (options.retry_failed and row.get("status") == "failed")
-            missing_history = row is not None and rec["case_id"] in histories and row.get("status") == "ok" and not store.has_history(rec["case_id"])  # type: ignore[arg-type]
+        todo_rows = []
+        for i, cid in enumerate(cases.case_id):
+            st = known.get(cid)
+            redo = st is None or (options.retry_failed and st == "failed")
+            missing_history = st == "ok" and cid in histories and not store.has_history(cid)
             if redo or missing_history:
-                todo.append(rec)
-        reused = len(wanted) - len(todo)
-        size = options.chunk_size or max(1, min(200, math.ceil(len(todo) / (4 * jobs)) if todo else 1))
-        chunks = _chunks(todo, size)
+                todo_rows.append(i)
+        todo_ids = set(cases.case_id.iloc[todo_rows])
+        reused = len(wanted) - len(todo_rows)
+        size = options.chunk_size or max(1, min(200, math.ceil(len(todo_rows) / (4 * jobs)) if todo_rows else 1))
+        chunks = _LazyChunks(cases, todo_rows, size)
         settings = {
             "maxima_sampling": spec.maxima_sampling,
             "free_vibration": spec.free_vibration,
@@ -282,7 +309,8 @@ def run_study(spec: StudySpec, cases: pd.DataFrame, out_dir: str | Path, options
             "trace": os.environ.get(TRACE_ENV),
         }
         done = failed = 0
-        prior_failed = sum(1 for cid, r in finished.items() if cid in wanted and r.get("status") == "failed" and cid not in {t["case_id"] for t in todo})
+        prior_failed = sum(1 for cid, st in known.items() if st == "failed" and cid in wanted and cid not in todo_ids)
+        del known
         if progress:
             progress(reused, prior_failed, len(wanted), 0.0)
         client = cluster = None
@@ -311,8 +339,7 @@ def run_study(spec: StudySpec, cases: pd.DataFrame, out_dir: str | Path, options
                 client.close()
             if cluster is not None:
                 cluster.close()
-        rows = {cid: r for cid, r in store.finished().items() if cid in wanted}
-        table = write_tables(store, cases, rows)
+        table = write_tables(store, cases)
         n_failed = int((table.status == "failed").sum())
         summary = RunSummary(len(wanted), done, reused, n_failed, time.perf_counter() - t0, str(store.root))
         store.write_json("manifest.json", {
@@ -358,10 +385,10 @@ def status(out_dir: str | Path) -> dict[str, int]:
         msg = f"{store.root}: found no plan.csv; expected the output folder of a study run (out/<study>)"
         raise StudytoolError(msg)
     plan = pd.read_csv(plan_path, usecols=["case_id"], dtype=str)
-    rows = store.finished()
+    known = store.statuses()
     counts = {"cases": len(plan), "ok": 0, "failed": 0, "pending": 0}
     for cid in plan.case_id:
-        r = rows.get(cid)
-        key = "pending" if r is None else ("failed" if r.get("status") == "failed" else "ok")
+        st = known.get(cid)
+        key = "pending" if st is None else ("failed" if st == "failed" else "ok")
         counts[key] += 1
     return counts

@@ -20,6 +20,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from studytool import __version__
@@ -539,6 +540,8 @@ def _explicit_cases(reader: _Reader, ws: _Sheet | None) -> list[tuple[dict[str, 
     return out
 
 
+_CHECKED = ("axles", "axle_spacing_ratios", "friction_coefficient", "tire_frequency_ratio",
+            "series_frequency_ratio", "initial_friction_ratio")  # fmt: skip
 _CHECKS = {
     "spacing": ("axles", "axle_spacing_ratios"),
     "friction": ("friction_coefficient", "tire_frequency_ratio", "series_frequency_ratio"),
@@ -580,6 +583,10 @@ def _check_case(reader: _Reader, case: dict[str, object], src: dict[str, str], s
 def case_id(values: dict[str, object]) -> str:
     """A stable id from the case's parameters and the solver version (canonical JSON, SHA-256)."""
     def enc(v: object) -> object:
+        if isinstance(v, np.generic):
+            v = v.item()
+        if isinstance(v, float) and math.isnan(v):
+            return None  # a blank value, however the table holds it
         if isinstance(v, float) and math.isinf(v):
             return "inf"
         if isinstance(v, tuple):
@@ -650,7 +657,9 @@ def load_study(path: str | Path) -> tuple[StudySpec, pd.DataFrame]:
     if reader.problems.items:
         raise StudySheetError(reader.problems.items)
 
-    combos: list[tuple[dict[str, object], dict[str, str], str]] = []
+    # The case table is built column by column (a grid of 100,000 cases must not cost a
+    # dictionary per case); the combination checks run once per distinct combination.
+    parts: list[pd.DataFrame] = []
     if grid:
         names = [g[0] for g in grid]
         lists = [g[1] for g in grid]
@@ -663,55 +672,64 @@ def load_study(path: str | Path) -> tuple[StudySpec, pd.DataFrame]:
                         reader.problems.add(where, f"{n} with {len(vals)} values", f"{first} values, as many as {names[0]} (the grid is zipped)", raw=True)
                 raise StudySheetError(reader.problems.items)
             total = len(lists[0])
-            rows = zip(*lists, strict=True)
+            index = [np.arange(total)] * len(lists)
         else:
             total = math.prod(len(v) for v in lists)
-            rows = itertools.product(*lists)
+            index = list(np.unravel_index(np.arange(total), tuple(len(v) for v in lists))) if total else []
         if total > limit and not confirm:
             reader.problems.add(
                 f"Grid!B{tpl.GRID_CONFIRM_ROW}", f"a grid of {total:,} cases",
                 f"at most case_limit = {limit:,} cases, or confirm_large set to yes", raw=True,
             )  # fmt: skip
             raise StudySheetError(reader.problems.items)
-        for combo in rows:
-            vals = dict(base)
-            srcs = dict(base_src)
-            for (n, _, where), v in zip(grid, combo, strict=True):
-                vals[n] = v
-                srcs[n] = where
-            combos.append((vals, srcs, "grid"))
-    for values, sources, label in explicit:
-        vals = {**base, **values}
-        combos.append((vals, {**base_src, **sources}, label))
-    if not combos:
-        combos.append((dict(base), dict(base_src), "sheets"))
-    for vals, srcs, _ in combos:
-        _check_case(reader, vals, srcs)
-        if len(reader.problems.items) > 200:
-            break
+        cols: dict[str, object] = {}
+        for k in columns:
+            if k in names:
+                j = names.index(k)
+                values = np.empty(len(lists[j]), dtype=object)
+                values[:] = list(lists[j])
+                cols[k] = values[index[j]]
+            else:
+                constant = np.empty(total, dtype=object)
+                constant.fill(base[k])  # fill, not full: a tuple (axle spacings) is one value
+                cols[k] = constant
+        grid_part = pd.DataFrame(cols)
+        grid_part.insert(0, "source", "grid")
+        parts.append(grid_part)
+        grid_src = {n: where for n, _, where in grid}
+        for row in grid_part[list(_CHECKED)].drop_duplicates().itertuples(index=False, name=None):
+            _check_case(reader, {**base, **dict(zip(_CHECKED, row, strict=True))}, {**base_src, **grid_src})
+            if len(reader.problems.items) > 200:
+                break
+    if explicit:
+        rows = [{"source": label, **base, **values} for values, _, label in explicit]
+        parts.append(pd.DataFrame.from_records(rows, columns=["source", *columns]))
+        for values, sources, _ in explicit:
+            _check_case(reader, {**base, **values}, {**base_src, **sources})
+    if not parts:
+        parts.append(pd.DataFrame.from_records([{"source": "sheets", **base}], columns=["source", *columns]))
+        _check_case(reader, base, base_src)
     if reader.problems.items:
         raise StudySheetError(reader.problems.items)
-
-    if hist == "all" and len(combos) > MAX_HISTORIES_ALL:
+    frame = pd.concat(parts, ignore_index=True) if len(parts) > 1 else parts[0]
+    del parts
+    count = len(frame)
+    if hist == "all" and count > MAX_HISTORIES_ALL:
         reader.problems.add(
-            reader.source["keep_histories"], f"all with {len(combos):,} cases",
+            reader.source["keep_histories"], f"all with {count:,} cases",
             f"listed or none for more than {MAX_HISTORIES_ALL} cases (a full history takes about 120 kB)", raw=True,
         )  # fmt: skip
         raise StudySheetError(reader.problems.items)
-    records = []
-    seen_ids: set[str] = set()
-    for vals, _, label in combos:
-        cid = case_id(vals)
-        if cid in seen_ids:
-            continue
-        seen_ids.add(cid)
-        rec = {"case_id": cid, "case": len(records) + 1, "source": label}
-        for k in columns:
-            v = vals[k]
-            rec[k] = "; ".join(f"{x:g}" for x in v) if isinstance(v, tuple) else v
-        records.append(rec)
-    frame = pd.DataFrame.from_records(records, columns=["case_id", "case", "source", *columns])
+    ids = [case_id(dict(zip(columns, row, strict=True))) for row in frame[list(columns)].itertuples(index=False, name=None)]
+    frame.insert(0, "case_id", ids)
+    frame = frame.drop_duplicates("case_id", keep="first").reset_index(drop=True)
+    frame.insert(1, "case", np.arange(1, len(frame) + 1))
+    frame["axle_spacing_ratios"] = [
+        "; ".join(f"{x:g}" for x in v) if isinstance(v, tuple) else v for v in frame["axle_spacing_ratios"]
+    ]
+    frame = frame.infer_objects()
     frame["axles"] = frame["axles"].astype(int)
+    records = frame  # the table of cases
     digest = hashlib.sha256(path.read_bytes()).hexdigest()
     spec = StudySpec(
         name=str(reader.base["study_name"]),

@@ -55,6 +55,22 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
             os.unlink(tmp)
 
 
+@contextlib.contextmanager
+def atomic_path(path: Path) -> Iterator[Path]:
+    """A temporary path beside ``path`` to write to; renamed onto ``path`` when the block succeeds."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        with open(tmp, "rb+") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
 def atomic_write_text(path: Path, text: str) -> None:
     atomic_write_bytes(path, text.encode("utf-8"))
 
@@ -157,6 +173,13 @@ class ResultStore:
             return [{k: _decode(v) for k, v in r.items()} for r in rows]
         except (OSError, ValueError, KeyError, TypeError):
             return None
+
+    def statuses(self) -> dict[str, str]:
+        """Status of every stored case by id, without keeping the rows."""
+        out: dict[str, str] = {}
+        for r in self.read_rows():
+            out[str(r["case_id"])] = str(r.get("status", ""))
+        return out
 
     def finished(self) -> dict[str, dict[str, object]]:
         """Summary row of every stored case, by case id (the last one stored wins)."""

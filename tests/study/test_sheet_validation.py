@@ -198,3 +198,17 @@ def test_formula_with_a_saved_value_uses_the_value(book, tmp_path):
             zout.writestr(item, data)
     _, cases = load_study(out)
     assert cases.iloc[0].weight_ratio == pytest.approx(0.2)
+
+
+def test_a_base_axle_spacing_stays_one_value_under_a_grid(book):
+    fill(book, {("Vehicle", "axles"): 3, ("Vehicle", "axle_spacing_ratios"): "0.15; 0.3"},
+         grid=[("speed_parameter", "0.1; 0.12; 0.14")])  # fmt: skip
+    _, cases = load_study(book)
+    assert list(cases.axle_spacing_ratios) == ["0.15; 0.3"] * 3
+
+
+def test_the_same_case_from_the_grid_and_the_cases_sheet_is_one_case(book):
+    fill(book, grid=[("speed_parameter", "0.1; 0.12")], cases=[{"speed_parameter": 0.12}, {"speed_parameter": 0.3}])
+    spec, cases = load_study(book)
+    assert spec.case_count == 3
+    assert list(cases.speed_parameter) == [0.1, 0.12, 0.3]
