@@ -152,6 +152,26 @@ def _cmd_status(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_truss(args: argparse.Namespace) -> int:
+    from studytool.report import truss
+
+    table = truss.member_force_table()
+    print("Railway truss seed: member forces and impact factors at 60 mph (Table 1's layout; geometry reconstructed)")
+    print(truss.format_member_table(table))
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    flat = table.copy()
+    flat.columns = [" / ".join(c) if isinstance(c, tuple) else c for c in flat.columns]
+    flat.to_csv(out / "truss_table1.csv", index=False)
+    curves = truss.parametric_curves()
+    curves.to_csv(out / "truss_parametric.csv", index=False)
+    fig = truss.plot_parametric_curves(curves, out / "truss_parametric.png")
+    print()
+    print(curves.to_string(index=False, float_format=lambda v: f"{v:.2f}"))
+    print(f"\nwrote {out / 'truss_table1.csv'}, {out / 'truss_parametric.csv'} and {fig}")
+    return 0
+
+
 def _cmd_demo(args: argparse.Namespace) -> int:
     from studytool.examples import seed_reference_case
 
@@ -192,6 +212,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("status", help="counts of done, failed and pending cases of a study's results")
     p.add_argument("folder", metavar="out/STUDY")
     p.set_defaults(func=_cmd_status)
+    p = sub.add_parser("truss", help="the railway truss seed's example: Table 1 and the curves of Figs. 9-11")
+    p.add_argument("--out", default="out/railway_truss", metavar="DIR", help="folder for the table and the figure")
+    p.set_defaults(func=_cmd_truss)
     p = sub.add_parser("demo", help="run the seed's reference case and print its amplification factors")
     p.set_defaults(func=_cmd_demo)
     return parser

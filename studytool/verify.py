@@ -321,6 +321,35 @@ MARKDOWN_NOTES = """
   the slider differs there by about 1 % because it engages the suspension within
   the step rather than at its end.
 
+## The railway truss
+
+The seed's bridge is rebuilt from `TRUSS_EXAMPLE.md` (its geometry figure is missing:
+the geometry is a least-squares reconstruction from the seed's data), with the car of
+its Appendix A, in lb, in and s, β = 1/4, Δt = 2.5e-4 s, the train travelling from L0
+to L6, the wheel sets following the rail (seed Eq. 6, 8), the truck frames sprung (they
+bounce with the car body), and the static maxima the exact envelope of the moving
+wheel loads. Every joint weight, the first five natural frequencies and the static
+mid-span deflections match the example's derived values to 0.1 %, and the mid-span
+impact factors of an independent implementation of the same model are reproduced to
+0.01 percentage points (`studytool truss` prints the member table in the layout of the
+seed's Table 1 and draws the curves of its Figs. 9-11).
+
+Against the seed's own prose the model comes out lower, as `TRUSS_EXAMPLE.md` says any
+faithful reading of it does:
+
+| quantity | seed (prose) | studytool |
+|---|---:|---:|
+| mid-span deflection impact, one car, 60 mph, undamped | about 5 % | 1.32 % |
+| the same with 2 % damping | about 4 % | 1.28 % |
+| three cars, undamped | about 23 % | 1.82 % |
+| largest member-force impact, one car, undamped | about 6.3 % | 3.2 % (L5U4) |
+| largest member-force impact, three cars | about 26 % | 15.3 % (L2U2) |
+| mid-span impact from 40 to 80 mph | rises from about 3.5 % to 8 % | 4.10, 4.72, 1.32, 2.25, 1.87 % |
+
+The posts L2U1 and L4U3 carry no live load statically (they hold up only the top-chord
+joints U1 and U3); their impact factor is not defined and is reported as such. The
+seed's Table 1 is withheld for acceptance.
+
 ## Every check
 
 """
@@ -359,3 +388,48 @@ def write_markdown(path, checks: list[Check]) -> None:  # type: ignore[no-untype
     with os.fdopen(fd, "w", encoding="utf-8") as fh:
         fh.write(to_markdown(checks))
     os.replace(tmp, path)
+
+
+# ------------------------------------------------------------ the railway truss
+# TRUSS_EXAMPLE.md's checks of the reconstructed bridge, and the mid-span impacts of an
+# independent implementation of the same model (Newmark, Δt = 2.5e-4 s, converged).
+TRUSS_JOINT_WEIGHTS_KIP = {"L1": 19.785, "L2": 26.470, "L3": 22.707, "L4": 26.470, "L5": 19.785,
+                           "U0": 12.134, "U1": 7.511, "U2": 12.435, "U3": 7.511, "U4": 12.134}  # fmt: skip
+TRUSS_FREQUENCIES_HZ = (6.39, 15.36, 19.45, 24.66, 25.16)
+TRUSS_DEFLECTIONS_IN = {"dead load": 0.302, "one car": 0.314, "three cars": 0.606}
+TRUSS_REL_TOL = 5e-3  # the issue's 0.5 %
+TRUSS_IMPACTS_PCT = {
+    "one car, 60 mph, undamped": (1, 60, 0.0, 1.32),
+    "one car, 60 mph, 2 % damping": (1, 60, 0.02, 1.28),
+    "three cars, 60 mph, undamped": (3, 60, 0.0, 1.82),
+    "one car, 40 mph": (1, 40, 0.0, 4.10),
+    "one car, 50 mph": (1, 50, 0.0, 4.72),
+    "one car, 70 mph": (1, 70, 0.0, 2.25),
+    "one car, 80 mph": (1, 80, 0.0, 1.87),
+}
+TRUSS_IMPACT_TOL_PCT = 0.02  # printed to two decimals
+
+
+def check_truss_example() -> Iterator[Check]:
+    """The shipped truss example against TRUSS_EXAMPLE.md's derived checks."""
+    from studytool import examples
+
+    deck = examples.seed_truss_deck().model()
+    for joint, ref in TRUSS_JOINT_WEIGHTS_KIP.items():
+        yield Check("Truss example, joint weights", f"{joint} (kip)", ref, deck.joint_weights[joint] / 1000, TRUSS_REL_TOL * ref)
+    for i, (ref, f) in enumerate(zip(TRUSS_FREQUENCIES_HZ, deck.truss_frequencies(), strict=False)):
+        yield Check("Truss example, frequencies", f"f{i + 1} (Hz)", ref, float(f), TRUSS_REL_TOL * ref)
+    found = {
+        "dead load": deck.dead_load_deflection("L3"),
+        "one car": examples.seed_truss_run(1).maxima()["D_L3"].max_static,
+        "three cars": examples.seed_truss_run(3).maxima()["D_L3"].max_static,
+    }
+    for key, ref in TRUSS_DEFLECTIONS_IN.items():
+        yield Check("Truss example, static deflection", f"L3, {key} (in)", ref, float(found[key]), TRUSS_REL_TOL * ref)
+    for key, (cars, mph, zeta, ref) in TRUSS_IMPACTS_PCT.items():
+        res = examples.seed_truss_run(cars, speed_mph=mph, damping_ratio=zeta)
+        yield Check("Truss example, mid-span impact", f"{key} (%)", ref, 100 * res.maxima()["D_L3"].impact_factor,
+                    TRUSS_IMPACT_TOL_PCT, "an independent implementation of the model")  # fmt: skip
+
+
+GROUPS = (*GROUPS, ("railway truss example (TRUSS_EXAMPLE.md)", check_truss_example))

@@ -78,6 +78,49 @@ def _solve_in_place(a, b, n):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
+def _inverse_in_place(a, inv, perm, n):  # type: ignore[no-untyped-def]
+    """inv = a⁻¹ for a small dense matrix: LU with partial pivoting (``a`` is overwritten)."""
+    for i in range(n):
+        perm[i] = i
+    for col in range(n):
+        piv = col
+        best = abs(a[col, col])
+        for r in range(col + 1, n):
+            if abs(a[r, col]) > best:
+                best = abs(a[r, col])
+                piv = r
+        if piv != col:
+            for c in range(n):
+                tmp = a[col, c]
+                a[col, c] = a[piv, c]
+                a[piv, c] = tmp
+            t = perm[col]
+            perm[col] = perm[piv]
+            perm[piv] = t
+        inv_p = 1.0 / a[col, col]
+        for r in range(col + 1, n):
+            a[r, col] *= inv_p
+            f = a[r, col]
+            if f != 0.0:
+                for c in range(col + 1, n):
+                    a[r, c] -= f * a[col, c]
+    for col in range(n):
+        # solve L U x = P e_col
+        for i in range(n):
+            inv[i, col] = 1.0 if perm[i] == col else 0.0
+        for i in range(n):
+            acc = inv[i, col]
+            for k in range(i):
+                acc -= a[i, k] * inv[k, col]
+            inv[i, col] = acc
+        for i in range(n - 1, -1, -1):
+            acc = inv[i, col]
+            for k in range(i + 1, n):
+                acc -= a[i, k] * inv[k, col]
+            inv[i, col] = acc / a[i, i]
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
 def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
     dt,
     beta,
@@ -218,6 +261,7 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
     p_new = np.empty(nc)
     tmp_c = np.empty(nc)
     ainv_b = np.empty(nc)
+    perm = np.empty(nc, dtype=np.int64)
     if not has_unsprung:
         for i in range(nc):
             amat_inv[i, i] = 1.0
@@ -267,25 +311,19 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
                 acc += kveff_inv[j, k] * rv[k]
             q_r[j] = acc
 
-        # Contact forces P = A⁻¹ (b + S); shortening u = w − Z S.
+        # Contact forces P = A⁻¹ (b + S); shortening u = w − Z S. With unsprung masses,
+        # P = P_st + S − m_u ÿ_P (seed Eq. 6), ÿ_P = Q ÿ = (Q y − Q ŷ)/(βΔt²), y = y_r + G P.
         for i in range(nc):
             bvec[i] = p_st[i]
         if has_unsprung:
             for i in range(nc):
                 for l in range(nc):
-                    lhs[i, l] = (1.0 if i == l else 0.0) - m_u[i] * ib * (phi[i, l] - h_all[s + 1, i, l])
+                    lhs[i, l] = (1.0 if i == l else 0.0) + m_u[i] * ib * (phi[i, l] - h_all[s + 1, i, l])
                 acc = 0.0
                 for k in range(nb):
                     acc += q_all[s + 1, i, k] * (y_r[k] - yhat[k])
-                bvec[i] += m_u[i] * ib * acc
-            for col in range(nc):
-                for i in range(nc):
-                    zmat[i, col] = lhs[i, col]
-                for i in range(nc):
-                    sol[i] = 1.0 if i == col else 0.0
-                _solve_in_place(zmat, sol, nc)
-                for i in range(nc):
-                    amat_inv[i, col] = sol[i]
+                bvec[i] -= m_u[i] * ib * acc
+            _inverse_in_place(lhs, amat_inv, perm, nc)
         for i in range(nc):
             acc = 0.0
             for l in range(nc):

@@ -23,6 +23,9 @@ import numpy as np
 from studytool.bridges.base import Effect, FloatArray
 
 
+ZERO_STATIC = 1e-9  # a static maximum below this fraction of its kind's largest is taken as zero
+
+
 class EffectMaximum(NamedTuple):
     """Maximum of one effect: sense (+1/−1), maximum static Γ_sm, maximum dynamic,
     amplification factor, ξ at the dynamic and at the static maximum, impact factor."""
@@ -62,6 +65,7 @@ class CrossingResult:
     periods: FloatArray
     masses: FloatArray
     stiffness: FloatArray
+    static_envelope: tuple[FloatArray, FloatArray] | None = None
     _cache: dict[str, object] = field(default_factory=dict, repr=False)
 
     @property
@@ -94,16 +98,24 @@ class CrossingResult:
         idx = self._sampled()
         st, dy = self.static[idx], self.dynamic[idx]
         fixed = np.array([e.sense for e in self.effects])
-        auto = np.where(st.max(axis=0) >= -st.min(axis=0), 1, -1)
+        st_max, st_min = st.max(axis=0), st.min(axis=0)
+        if self.static_envelope is not None:  # exact extremes between the steps
+            st_max = np.maximum(st_max, self.static_envelope[0])
+            st_min = np.minimum(st_min, self.static_envelope[1])
+        auto = np.where(st_max >= -st_min, 1, -1)
         sense = np.where(fixed != 0, fixed, auto)
         s_st, s_dy = st * sense, dy * sense
         i_st, i_dy = np.argmax(s_st, axis=0), np.argmax(s_dy, axis=0)
         cols = np.arange(sense.size)
-        gsm = s_st[i_st, cols]
+        gsm = np.where(sense > 0, st_max, -st_min)
         gdm = s_dy[i_dy, cols]
+        # An effect that the static loads do not reach (a zero-force member) has no A.F.
+        kinds = np.array([e.kind for e in self.effects])
+        scale = np.array([np.abs(gsm[kinds == k]).max() for k in kinds])
+        defined = gsm > ZERO_STATIC * scale
         with np.errstate(divide="ignore", invalid="ignore"):
-            af = np.where(gsm > 0, gdm / gsm, np.nan)
-            impact = np.where(gsm > 0, np.abs(dy).max(axis=0) / gsm - 1.0, np.nan)
+            af = np.where(defined, gdm / gsm, np.nan)
+            impact = np.where(defined, np.abs(dy).max(axis=0) / gsm - 1.0, np.nan)
         xi = self.xi[idx]
         rows = zip(
             self.effect_names, sense.tolist(), gsm.tolist(), gdm.tolist(), af.tolist(),

@@ -189,6 +189,20 @@ def _largest_flexibility(model: BridgeModel) -> float:
     return cache["flexibility"]  # type: ignore[return-value]
 
 
+def _static_envelope(model: BridgeModel, vehicle: VehicleSystem, travel: float) -> tuple[FloatArray, FloatArray] | None:
+    """Exact static extremes of models whose influence lines break at known points (the truss's
+    floor beams): the static effects with each contact in turn at each break point."""
+    breaks = getattr(model, "static_breakpoints", None)
+    if breaks is None:
+        return None
+    fronts = (np.asarray(breaks(), float)[:, None] + vehicle.offsets[None, :]).ravel()
+    fronts = np.unique(fronts[(fronts >= 0) & (fronts <= travel + 1e-9)])
+    positions = fronts[:, None] - vehicle.offsets[None, :]
+    *_, emat = model.operators(positions, vehicle.tracks)
+    static = np.einsum("skc,c->sk", emat, vehicle.static_loads)
+    return static.max(axis=0), static.min(axis=0)
+
+
 def _profile_values(profile: Profile, x: FloatArray) -> FloatArray:
     """Road profile d(x) [length, up +] at positions x; zero if none."""
     if profile is None:
@@ -358,6 +372,7 @@ def simulate_crossing(
         )
         raise SolverError(msg)
 
+    envelope = _static_envelope(model, vehicle, n_total * dx)
     dynamic = y @ ops.amat.T
     static = np.zeros_like(dynamic)
     for i, p_st in enumerate(vehicle.static_loads.tolist()):
@@ -385,4 +400,5 @@ def simulate_crossing(
         periods=dyn.periods,
         masses=dyn.masses,
         stiffness=dyn.stiffness,
+        static_envelope=envelope,
     )

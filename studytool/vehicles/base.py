@@ -4,7 +4,7 @@ A vehicle has ``q`` coordinates (support points of sprung masses, body
 bounce/pitch/roll) with ``M q̈ + C q̇ + K q = −Lᵀ S``, where ``S`` are the
 contact springs' forces above static and ``L`` maps ``q`` to the spring ends
 above each contact. The force on the deck at contact ``i`` is
-``P_i = P_st,i + S_i + m_u,i ÿ_P,i`` (``m_u`` an unsprung mass following the
+``P_i = P_st,i + S_i − m_u,i ÿ_P,i`` (``m_u`` an unsprung mass following the
 deck, zero for the highway load units). Contacts are ordered front to back
 with their ``offsets`` behind the leading contact.
 """

@@ -1,0 +1,1 @@
+"""Tables and figures built from results (the numeric core never imports this package)."""
