@@ -117,7 +117,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
     )
     _print_governing(out / "cases.parquet")
     if not args.no_report:
-        print("report: the report builder is not part of this version; the results are in cases.csv and cases.parquet")
+        from studytool.report.builder import build_report
+
+        files = build_report(out, templates=args.templates, pdf=args.pdf)
+        print(f"report: {files.html}, {files.workbook}" + (f", {files.pdf}" if files.pdf else ""))
     return 1 if summary.failed else 0
 
 
@@ -142,6 +145,14 @@ def _print_governing(parquet: Path) -> None:
         best = max(((ok[f"{n}_af"].max(), n) for n in names), key=lambda t: t[0])
         case = int(ok.loc[ok[f"{best[1]}_af"].idxmax(), "case"])
         print(f"  {family:<16} A.F. = {best[0]:.3f}  ({best[1]}, case {case})")
+
+
+def _cmd_report(args: argparse.Namespace) -> int:
+    from studytool.report.builder import build_report
+
+    files = build_report(Path(args.folder), templates=args.templates, pdf=args.pdf)
+    print(f"wrote {files.html} and {files.workbook}" + (f" and {files.pdf}" if files.pdf else ""))
+    return 0
 
 
 def _cmd_status(args: argparse.Namespace) -> int:
@@ -208,7 +219,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--retry-failed", action="store_true", help="compute the failed cases again")
     p.add_argument("--wait", action="store_true", help="wait for another run of the same study instead of refusing")
     p.add_argument("--no-report", action="store_true", help="do not build the report at the end")
+    p.add_argument("--pdf", action="store_true", help="also print the report to PDF (needs Chromium)")
+    p.add_argument("--templates", default=None, metavar="DIR", help="a folder of report templates to use first")
     p.set_defaults(func=_cmd_run)
+    p = sub.add_parser("report", help="build the report and results workbook of a study's results")
+    p.add_argument("folder", metavar="out/STUDY")
+    p.add_argument("--pdf", action="store_true", help="also print the report to PDF (needs Chromium)")
+    p.add_argument("--templates", default=None, metavar="DIR", help="a folder of report templates to use first")
+    p.set_defaults(func=_cmd_report)
     p = sub.add_parser("status", help="counts of done, failed and pending cases of a study's results")
     p.add_argument("folder", metavar="out/STUDY")
     p.set_defaults(func=_cmd_status)

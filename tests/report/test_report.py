@@ -1,0 +1,216 @@
+"""The report and the results workbook, built from real runs of the shipped studies.
+
+Every number in the report's case table must equal the store's value; every figure the
+study supports must be there; the HTML must open in headless Chromium without console
+errors or broken images, with every figure of non-zero size; the PDF must render.
+"""
+
+import json
+import os
+import shutil
+import subprocess
+from html.parser import HTMLParser
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from openpyxl import load_workbook
+
+from studytool.report.builder import CHROMIUM_FLAGS, build_report, chromium
+from studytool.study.runner import RunOptions, run_study
+from studytool.study.sheet import load_study
+from tests.study.helpers import fill, new_workbook
+
+STUDIES = Path(__file__).resolve().parents[2] / "studies"
+NEED_BROWSER = os.environ.get("STUDYTOOL_REQUIRE_BROWSER") == "1"  # set by .ci/run, which installs Chromium
+
+
+@pytest.fixture(scope="module")
+def quickstart(tmp_path_factory):
+    out = tmp_path_factory.mktemp("report") / "quickstart"
+    spec, cases = load_study(STUDIES / "quickstart.xlsx")
+    run_study(spec, cases, out, RunOptions(backend="sequential"))
+    files = build_report(out)
+    return out, files
+
+
+class Tables(HTMLParser):
+    """Collects the text of every cell of table#cases and the ids of the figures."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.rows, self.figures, self._in, self._row, self._cell = [], [], False, None, None
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "table" and a.get("id") == "cases":
+            self._in = True
+        elif self._in and tag == "tr":
+            self._row = []
+        elif self._in and tag in ("td", "th") and self._row is not None:
+            self._cell = []
+        elif tag == "figure" and a.get("id"):
+            self.figures.append(a["id"])
+
+    def handle_endtag(self, tag):
+        if tag == "table":
+            self._in = False
+        elif self._in and tag in ("td", "th") and self._cell is not None:
+            self._row.append(" ".join("".join(self._cell).split()))
+            self._cell = None
+        elif self._in and tag == "tr" and self._row is not None:
+            self.rows.append(self._row)
+            self._row = None
+
+    def handle_data(self, data):
+        if self._cell is not None:
+            self._cell.append(data + " ")
+
+
+def test_every_number_in_the_case_table_equals_the_store(quickstart):
+    out, files = quickstart
+    parser = Tables()
+    parser.feed(files.html.read_text(encoding="utf-8"))
+    header, *rows = parser.rows
+    table = pd.read_parquet(out / "cases.parquet").set_index("case")
+    assert len(rows) == len(table) == 10
+    effects = header[header.index("P") + 1 :]
+    assert effects == ["D1", "Dc", "D4", "M1", "M2", "Mc", "M3", "M4", "R1", "R2", "R3", "R4"]
+    for row in rows:
+        case = int(row[0])
+        # printed to 3 (A.F.) and 2 (ξ) decimals: half a unit, and a hair for the binary fraction
+        assert float(row[header.index("P")]) == pytest.approx(table.loc[case, "P1_af"], abs=5.01e-4)
+        for name in effects:
+            af, xi = row[header.index(name)].split()
+            assert float(af) == pytest.approx(table.loc[case, f"{name}_af"], abs=5.01e-4)
+            assert float(xi) == pytest.approx(table.loc[case, f"{name}_xi"], abs=5.01e-3)
+
+
+def test_the_figures_the_study_supports_are_there(quickstart):
+    _, files = quickstart
+    parser = Tables()
+    parser.feed(files.html.read_text(encoding="utf-8"))
+    # histories kept, α swept over 5 values, physical reference values given: all but the f_v/f_b spectrum
+    assert set(parser.figures) == {"fig-history", "fig-interaction", "fig-stacked", "fig-scatter", "fig-jerk",
+                                   "fig-spectrum-speed_parameter"}  # fmt: skip
+    html = files.html.read_text(encoding="utf-8")
+    assert "<img" not in html and "http://" not in html.replace("http://www.w3.org", "")  # self-contained
+
+
+def test_the_seed_study_report_has_its_spectra(tmp_path):
+    out = tmp_path / "seed"
+    spec, cases = load_study(STUDIES / "huang_veletsos_1960.xlsx")
+    run_study(spec, cases, out, RunOptions(backend="loky", jobs=2))
+    files = build_report(out)
+    parser = Tables()
+    parser.feed(files.html.read_text(encoding="utf-8"))
+    assert {"fig-spectrum-speed_parameter", "fig-spectrum-frequency_ratio", "fig-history"} <= set(parser.figures)
+    assert len(parser.rows) == 43  # header and 42 cases
+
+
+def test_user_text_is_escaped(tmp_path):
+    book = new_workbook(tmp_path / "s.xlsx")
+    fill(book, {("Study", "study_name"): "esc", ("Study", "title"): "<script>alert(1)</script> & co"},
+         grid=[("speed_parameter", "0.1; 0.12; 0.14")])  # fmt: skip
+    spec, cases = load_study(book)
+    run_study(spec, cases, tmp_path / "out", RunOptions(backend="sequential"))
+    html = build_report(tmp_path / "out", verification=False).html.read_text(encoding="utf-8")
+    assert "<script>" not in html
+    assert "&lt;script&gt;alert(1)&lt;/script&gt; &amp; co" in html
+
+
+def test_results_workbook_reopens_with_its_charts_and_numbers(quickstart):
+    out, files = quickstart
+    wb = load_workbook(files.workbook)
+    assert {"Cases", "Summary", "Spectrum speed_parameter"} <= set(wb.sheetnames)
+    ws = wb["Cases"]
+    header = [c.value for c in ws[1]]
+    table = pd.read_parquet(out / "cases.parquet")
+    col = header.index("Dc_af") + 1
+    values = [ws.cell(row=r, column=col).value for r in range(2, ws.max_row + 1)]
+    assert values == pytest.approx(list(table.Dc_af))
+    assert isinstance(values[0], float)
+    assert len(wb["Spectrum speed_parameter"]._charts) == 1
+    assert ws.freeze_panes == "B2"
+
+
+def test_text_that_looks_like_a_formula_stays_text(tmp_path):
+    from openpyxl import Workbook
+
+    from studytool.report.workbook import _write_frame
+
+    wb = Workbook()
+    _write_frame(wb.active, pd.DataFrame({"error": ["=HYPERLINK(\"x\")", "+1", "-2", "@a", "fine"], "v": [1.0, 2, 3, 4, 5]}))
+    wb.save(tmp_path / "t.xlsx")
+    ws = load_workbook(tmp_path / "t.xlsx").active
+    assert [ws.cell(row=r, column=1).value for r in range(2, 7)] == ['=HYPERLINK("x")', "+1", "-2", "@a", "fine"]
+    assert all(ws.cell(row=r, column=1).data_type == "s" for r in range(2, 7))
+
+
+def test_firm_templates_replace_the_shipped_ones(quickstart, tmp_path):
+    out = tmp_path / "copy"
+    shutil.copytree(quickstart[0], out)
+    own = tmp_path / "templates"
+    own.mkdir()
+    (own / "report.html.j2").write_text("<html><body><h1>Firm {{ study.name }}</h1>{{ n_cases }} cases</body></html>")
+    html = build_report(out, templates=own).html.read_text(encoding="utf-8")
+    assert html == "<html><body><h1>Firm quickstart</h1>10 cases</body></html>"
+
+
+def browser():
+    exe = chromium()
+    if exe is None:
+        if NEED_BROWSER:
+            pytest.fail("Chromium is required here (STUDYTOOL_REQUIRE_BROWSER=1) but is not installed")
+        pytest.skip("Chromium is not installed (.ci/run installs it)")
+    return exe
+
+
+PROBE = """
+<script>
+window.addEventListener('load', function () {
+  var figs = Array.prototype.map.call(document.querySelectorAll('figure svg'), function (s) {
+    var r = s.getBoundingClientRect(); return [r.width, r.height]; });
+  var imgs = Array.prototype.filter.call(document.images, function (i) { return !i.complete || i.naturalWidth === 0; });
+  document.title = 'PROBE' + JSON.stringify({figures: figs, broken: imgs.length});
+});
+</script>
+"""
+
+
+def test_report_opens_in_headless_chromium(quickstart, tmp_path):
+    exe = browser()
+    _, files = quickstart
+    shot = tmp_path / "report.png"
+    base = [exe, *CHROMIUM_FLAGS, f"--user-data-dir={tmp_path / 'profile'}"]
+    done = subprocess.run([*base, "--enable-logging=stderr", "--v=0", "--window-size=1200,3000", f"--screenshot={shot}",
+                           files.html.resolve().as_uri()], capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert done.returncode == 0, done.stderr[-500:]
+    assert shot.exists() and shot.stat().st_size > 20000
+    assert "CONSOLE" not in done.stderr and "Uncaught" not in done.stderr
+    probe = tmp_path / "probe.html"
+    probe.write_text(files.html.read_text(encoding="utf-8").replace("</body>", PROBE + "</body>"), encoding="utf-8")
+    dom = subprocess.run([*base, "--virtual-time-budget=5000", "--dump-dom", probe.resolve().as_uri()],
+                         capture_output=True, text=True, timeout=120)  # fmt: skip
+    title = dom.stdout.split("<title>", 1)[1].split("</title>", 1)[0]
+    result = json.loads(title.removeprefix("PROBE").replace("&quot;", '"'))
+    assert result["broken"] == 0
+    assert len(result["figures"]) == 7  # six figures and the model's modes
+    assert all(w > 100 and h > 50 for w, h in result["figures"])
+
+
+def test_pdf_has_pages_that_render(quickstart, tmp_path):
+    browser()
+    out, _ = quickstart
+    files = build_report(out, pdf=True)
+    assert files.pdf.exists()
+    if shutil.which("pdfinfo") is None:
+        if NEED_BROWSER:
+            pytest.fail("poppler-utils are required here but not installed")
+        pytest.skip("poppler-utils are not installed (.ci/run installs them)")
+    info = subprocess.run(["pdfinfo", str(files.pdf)], capture_output=True, text=True, check=True).stdout
+    pages = int(next(line.split()[-1] for line in info.splitlines() if line.startswith("Pages:")))
+    assert 4 <= pages <= 30
+    subprocess.run(["pdftoppm", "-r", "40", "-png", "-f", "1", "-l", "1", str(files.pdf), str(tmp_path / "p")], check=True)
+    rendered = list(tmp_path.glob("p*.png"))
+    assert rendered and rendered[0].stat().st_size > 5000
