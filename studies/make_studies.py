@@ -94,8 +94,29 @@ def quickstart() -> Workbook:
     return wb
 
 
+def railway_truss() -> Workbook:
+    """The railway truss seed's runs: one car undamped and with 2 % damping and three cars at 60 mph,
+    and its parametric studies of speed (40-80 mph), spring stiffness and sprung mass (Figs. 9-11)."""
+    wb = tpl.build_template("truss")
+    set_param(wb, "Study", "study_name", "railway_truss")
+    set_param(wb, "Study", "title", "Impact on a single-track railway truss bridge (railway truss seed, geometry reconstructed)")
+    set_param(wb, "Study", "description", "One and three four-axle cars at 60 mph, undamped and with 2 % damping; "
+                                          "impact against speed, spring stiffness and sprung mass")  # fmt: skip
+    set_param(wb, "Outputs", "keep_histories", "listed")
+    set_param(wb, "Outputs", "history_cases", "1; 2; 3")
+    rows: list[dict[str, object]] = [
+        {"cars": 1}, {"cars": 1, "damping_ratio": 0.02}, {"cars": 3},
+    ]
+    rows += [{"speed_parameter": v} for v in (40, 50, 70, 80)]  # mph, the unit of the Vehicle sheet
+    rows += [{"spring_stiffness": k} for k in (3500, 5250, 10500, 14000)]
+    rows += [{"sprung_mass_ratio": f} for f in (0.6, 0.8, 1.2, 1.4)]
+    set_cases(wb, rows)
+    return wb
+
+
 def main(out: Path = HERE) -> None:
-    for name, build in (("huang_veletsos_1960.xlsx", seed_study), ("quickstart.xlsx", quickstart)):
+    for name, build in (("huang_veletsos_1960.xlsx", seed_study), ("quickstart.xlsx", quickstart),
+                        ("railway_truss.xlsx", railway_truss)):  # fmt: skip
         tpl.save_workbook(build(), out / name)
         print(f"wrote {out / name}")
 

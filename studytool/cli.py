@@ -140,6 +140,16 @@ def _print_governing(parquet: Path) -> None:
     ok = table[table.status == "ok"]
     if ok.empty:
         return
+    if "cars" in table.columns:  # a truss study: impact factors of the deflections and the members
+        impacts = {c[: -len("_impact")]: ok[c].max() for c in table.columns if c.endswith("_impact")}
+        defl = {k: v for k, v in impacts.items() if k.startswith("D_")}
+        members = {k: v for k, v in impacts.items() if not k.startswith("D_") and v == v}
+        print("largest impact factors:")
+        for label, group in (("deflection", defl), ("member force", members)):
+            name = max(group, key=group.get)  # type: ignore[arg-type]
+            case = int(ok.loc[ok[f"{name}_impact"].idxmax(), "case"])
+            print(f"  {label:<16} I = {100 * group[name]:.2f} %  ({name}, case {case})")
+        return
     print("largest amplification factors:")
     for family, names in FAMILIES:
         best = max(((ok[f"{n}_af"].max(), n) for n in names), key=lambda t: t[0])

@@ -108,7 +108,7 @@ def load(out_dir: Path) -> ReportData:
 
 def _varying(table: pd.DataFrame) -> list[str]:
     out = []
-    for col in case_columns():
+    for col in case_columns("truss" if "cars" in table.columns else "beam"):
         values = table[col].astype(str).unique()
         if len(values) > 1:
             out.append(col)
@@ -371,6 +371,19 @@ def context(data: ReportData, out_dir: Path, verification: bool = True) -> dict[
         raise ReportError(msg)
     varying = _varying(table)
     study = data.study
+    if study.get("bridge") == "truss":
+        from studytool.report.truss_report import truss_context
+
+        common = {
+            "title": study.get("title") or study.get("name"), "study": study, "version": __version__,
+            "date": _dt.date.today().isoformat(), "n_cases": len(table), "n_ok": len(ok), "n_failed": len(failed),
+            "varying": varying, "labels": {v: _label(v) for v in (*varying, *case_columns("truss"))},
+            "base": dict(study["base"]),  # type: ignore[arg-type]
+            "failed": [{"case": int(r.case), "error": r.error} for _, r in failed.iterrows()],
+            "verification": _verification(out_dir) if verification else [],
+            "summary": [], "design": [], "sweeps": [],
+        }  # fmt: skip
+        return truss_context(data, out_dir, common["verification"], common)
     model = _model_section(study)
     base = dict(study["base"])  # type: ignore[arg-type]
     summary = _summary(ok)
@@ -435,7 +448,8 @@ def build_report(out_dir: str | Path, templates: str | Path | None = None, pdf: 
     ctx = context(data, out_dir, verification)
     env = _environment(user)
     css = env.get_template("report.css").render()
-    html = env.get_template("report.html.j2").render(css=css, **ctx)
+    name = "report_truss.html.j2" if data.study.get("bridge") == "truss" else "report.html.j2"
+    html = env.get_template(name).render(css=css, **ctx)
     html_path = out_dir / "report.html"
     atomic_write_text(html_path, html)
     from studytool.report.workbook import write_results_workbook

@@ -174,3 +174,16 @@ def modes(x_nodes: np.ndarray, shapes: np.ndarray, periods: np.ndarray, supports
             ax.text(length, 0.6, f"T{k + 1}/T_b = {periods[k] / periods[0]:.3f}", ha="right", fontsize=7.5)
         axes[-1].set_xlabel("x / L")
         return to_svg(fig)
+
+
+def impact_curve(x: np.ndarray, deflection_pct: np.ndarray, member_pct: np.ndarray, xlabel: str) -> str:
+    """Railway truss seed Figs. 9-11: impact (%) against a vehicle parameter."""
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(4.6, 3.0), constrained_layout=True)
+        ax.plot(x, deflection_pct, "o-", color="black", label="mid-span deflection (L3)")
+        ax.plot(x, member_pct, "s--", color="0.45", label="largest member force")
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("impact I (%)")
+        ax.set_ylim(bottom=0)
+        ax.legend(loc="best")
+        return to_svg(fig)

@@ -59,6 +59,17 @@ def write_results_workbook(path: Path, table: pd.DataFrame, ctx: dict[str, objec
     formats.update({c: "0.000E+00" for c in table.columns if c.endswith(("_static_max", "_dynamic_max"))})
     _write_frame(ws, table, formats)
 
+    if ctx.get("table1") is not None:  # a truss study: the seed's Table 1 layout
+        ws = wb.create_sheet("Table 1")
+        rows = []
+        for r in ctx["table1"]:  # type: ignore[union-attr]
+            row = {"member": r["member"], "dead load (kips; in for D_L3)": r["dead"]}
+            for label, (st, dy, imp) in zip(ctx["table1_runs"], r["runs"], strict=True):  # type: ignore[arg-type]
+                row[f"{label} static"], row[f"{label} dynamic"], row[f"{label} impact"] = st, dy, imp
+            rows.append(row)
+        _write_frame(ws, pd.DataFrame(rows), None)
+        save_workbook(wb, path)
+        return path
     summary = pd.DataFrame(ctx["summary"])  # type: ignore[arg-type]
     ws = wb.create_sheet("Summary")
     _write_frame(ws, summary.rename(columns={"af": "largest A.F.", "xi": "ξ"}), {"largest A.F.": "0.000", "ξ": "0.00"})

@@ -14,6 +14,17 @@ at once as `Sheet!Cell: found <value>; expected <what>`. The shipped studies in
 `studies/` are worked examples: `huang_veletsos_1960.xlsx` holds every solution of
 the seed's Chapter V, `quickstart.xlsx` a small grid in physical units.
 
+## Beam and truss studies
+
+`studytool new STUDY.xlsx` writes a beam study (the seed's three-span continuous
+highway bridge); `studytool new STUDY.xlsx --bridge truss` a truss study (the
+single-track railway truss of the second seed, with trains of its four-axle cars).
+The Study sheet's `bridge` cell says which; each sheet lists only the parameters of
+that kind (the *studies* column below). A truss study's speeds are usually given in
+mph (α = V/(2 L f_b) with the truss's span and fundamental frequency), its member
+forces are reported in lb and deflections in inches; `studies/railway_truss.xlsx`
+holds the seed's runs and parametric studies.
+
 ## The sheets
 
 - **Study**: the study's name (it names the output folder `out/<name>/`), title,
@@ -74,13 +85,13 @@ def _default(value: object) -> str:
 def user_guide_markdown() -> str:
     lines = [GUIDE_HEAD.rstrip("\n")]
     for sheet in SHEETS:
-        lines += ["", f"### {sheet}", "", "| parameter | symbol | unit | default | allowed | varies | note |", "|---|---|---|---|---|---|---|"]
+        lines += ["", f"### {sheet}", "", "| parameter | symbol | unit | default | allowed | varies | studies | note |", "|---|---|---|---|---|---|---|---|"]
         for p in PARAMS:
             if p.sheet != sheet:
                 continue
             units = ", ".join(p.units)
             varies = "yes" if p.gridable else ""
             lines.append(
-                f"| `{p.name}` | {p.symbol} | {units} | {_default(p.default)} | {p.range_text()} | {varies} | {p.note} |"
+                f"| `{p.name}` | {p.symbol} | {units} | {_default(p.default)} | {p.range_text()} | {varies} | {', '.join(p.bridges)} | {p.note} |"
             )
     return "\n".join(lines) + "\n"

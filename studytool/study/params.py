@@ -36,11 +36,13 @@ UNITS: dict[str, tuple[str, float]] = {
     "kN": ("weight", KN),
     "f/f_b": ("frequency", 1.0),
     "Hz": ("frequency", 1.0),
+    "lb/in": ("stiffness", 1.0),
+    "kN/m": ("stiffness", 1000.0 / 175.12683524647636),
     "ℓ/L": ("length", 1.0),
     "ft": ("length", FT),
     "m": ("length", 1.0),
 }
-DIMENSIONLESS_UNITS = {"α", "W/W_b", "f/f_b", "ℓ/L"}
+DIMENSIONLESS_UNITS = {"α", "W/W_b", "f/f_b", "ℓ/L", "lb/in"}  # lb/in: the truss studies' own unit
 
 
 @dataclass(frozen=True)
@@ -71,6 +73,8 @@ def to_dimensionless(value: float, unit: str, ref: Reference) -> float:
     if quantity == "frequency":
         _need(ref, "frequency_hz", unit=unit)
         return si / ref.frequency_hz  # type: ignore[operator]
+    if quantity == "stiffness":
+        return si  # in lb/in
     _need(ref, "span_m", unit=unit)
     return si / ref.span_m  # type: ignore[operator]
 
@@ -89,6 +93,8 @@ def from_dimensionless(value: float, unit: str, ref: Reference) -> float:
     elif quantity == "frequency":
         _need(ref, "frequency_hz", unit=unit)
         si = value * ref.frequency_hz  # type: ignore[operator]
+    elif quantity == "stiffness":
+        si = value
     else:
         _need(ref, "span_m", unit=unit)
         si = value * ref.span_m  # type: ignore[operator]
@@ -136,6 +142,7 @@ class Param:
     column: bool = True
     allow_infinite: bool = False
     required: bool = False
+    bridges: tuple[str, ...] = ("beam",)
     extra: dict[str, object] = field(default_factory=dict, compare=False, hash=False)
 
     def range_text(self) -> str:
@@ -151,22 +158,23 @@ class Param:
 
 PARAMS: tuple[Param, ...] = (
     # ---------------------------------------------------------------- Study
-    Param("study_name", "Study", "name", "text", "study", "short name; results go to out/<name>/ (letters, digits, - and _)", required=True, column=False),
-    Param("title", "Study", "title", "text", "", "report title", column=False),
-    Param("prepared_by", "Study", "by", "text", "", "engineer or firm, printed on the report", column=False),
-    Param("description", "Study", "notes", "text", "", "what the study is for", column=False),
+    Param("study_name", "Study", "name", "text", "study", "short name; results go to out/<name>/ (letters, digits, - and _)", required=True, column=False, bridges=('beam', 'truss')),
+    Param("title", "Study", "title", "text", "", "report title", column=False, bridges=('beam', 'truss')),
+    Param("prepared_by", "Study", "by", "text", "", "engineer or firm, printed on the report", column=False, bridges=('beam', 'truss')),
+    Param("description", "Study", "notes", "text", "", "what the study is for", column=False, bridges=('beam', 'truss')),
+    Param("bridge", "Study", "bridge", "choice", "beam", "beam: three-span continuous highway bridge (Huang & Veletsos); truss: the single-track railway truss (reconstructed seed)", choices=("beam", "truss"), column=False, bridges=("beam", "truss")),
     # --------------------------------------------------------------- Bridge
     Param("span_ratio", "Bridge", "a", "float", 0.8, "side span over centre span (the seed: 0.8, spans 4:5:4)", low=0.0, high=3.0, open_low=True, gridable=True),
     Param("side_panels", "Bridge", "n", "int", 3, "panels in each side span (masses: n − 1 per side span)", low=1, high=200, gridable=True),
     Param("center_panels", "Bridge", "m", "int", 4, "panels in the centre span (masses: m − 1); 7 masses = n 3, m 4", low=1, high=200, gridable=True),
-    Param("damping_ratio", "Bridge", "c/c_cr", "float", 0.0, "bridge damping in the fundamental mode (the seed: 0 and 0.01)", low=0.0, high=0.5, open_high=True, gridable=True),
-    Param("damping_model", "Bridge", "C", "choice", "mass", "mass: C = 2ζω₁M (the seed's); rayleigh: ζ in modes 1 and 2", choices=("mass", "rayleigh"), gridable=True),
+    Param("damping_ratio", "Bridge", "c/c_cr", "float", 0.0, "bridge damping in the fundamental mode (the seed: 0 and 0.01)", low=0.0, high=0.5, open_high=True, gridable=True, bridges=('beam', 'truss')),
+    Param("damping_model", "Bridge", "C", "choice", "mass", "mass: C = 2ζω₁M (the seed's); rayleigh: ζ in modes 1 and 2", choices=("mass", "rayleigh"), gridable=True, bridges=('beam', 'truss')),
     Param("center_span", "Bridge", "L", "float", None, "centre span length; needed only for speeds or spacings in physical units", units=("ft", "m"), low=0.0, open_low=True, column=False),
     Param("center_span_weight", "Bridge", "W_b", "float", None, "weight of the centre span; needed only for vehicle weights in kips or kN", units=("kips", "kN"), low=0.0, open_low=True, column=False),
     Param("fundamental_frequency", "Bridge", "f_b", "float", None, "fundamental frequency of the bridge; needed only for speeds or frequencies in physical units", units=("Hz",), low=0.0, open_low=True, column=False),
     # -------------------------------------------------------------- Vehicle
     Param("axles", "Vehicle", "axles", "choice", "1", "1: single axle; 2: the seed's two-axle unit (equal axle loads); 3: tractor-trailer (Table 4)", choices=("1", "2", "3"), gridable=True),
-    Param("speed_parameter", "Vehicle", "α", "float", 0.15, "α = V·T_b/(2L) (the seed: 0.075 to 0.18); or a speed in mph, km/h, ft/s, m/s", units=("α", "mph", "km/h", "ft/s", "m/s"), low=0.0, high=2.0, open_low=True, gridable=True),
+    Param("speed_parameter", "Vehicle", "α", "float", 0.15, "α = V·T_b/(2L) (the seed: 0.075 to 0.18); or a speed in mph, km/h, ft/s, m/s", units=("α", "mph", "km/h", "ft/s", "m/s"), low=0.0, high=2.0, open_low=True, gridable=True, bridges=('beam', 'truss')),
     Param("weight_ratio", "Vehicle", "W/W_b", "float", 0.175, "vehicle weight over the centre span's weight (the seed: 0.175 and 0.3); or a weight in kips or kN", units=("W/W_b", "kips", "kN"), low=0.0, high=5.0, open_low=True, gridable=True),
     Param("frequency_ratio", "Vehicle", "f_v/f_b", "float", 1.0, "the axle's frequency on a single spring: the tires if μ = inf, tires and suspension in series if μ = 0 (the seed: 0.5 to 1.5)", units=("f/f_b", "Hz"), low=0.0, high=20.0, open_low=True, gridable=True),
     Param("tire_frequency_ratio", "Vehicle", "f_t/f_b", "float", None, "tire frequency; needed when 0 < μ < inf (the seed, Art. 22: 1.0)", units=("f/f_b", "Hz"), low=0.0, high=20.0, open_low=True, gridable=True),
@@ -177,17 +185,20 @@ PARAMS: tuple[Param, ...] = (
     Param("axle_spacing_ratios", "Vehicle", "s = ℓ/L", "list", None, "axle spacings front to back, e.g. 0.3 (two axles) or 0.15; 0.3 (three); or in ft or m", units=("ℓ/L", "ft", "m"), low=0.0, open_low=True, high=10.0, gridable=True),
     Param("tractor_index", "Vehicle", "i1", "float", 1.0, "dynamic index of the tractor (two- and three-axle units; 1: axles independent)", low=0.0, high=5.0, open_low=True, gridable=True),
     Param("trailer_index", "Vehicle", "i2", "float", 1.0, "dynamic index of the trailer (three-axle units)", low=0.0, high=5.0, open_low=True, gridable=True),
+    Param("cars", "Vehicle", "cars", "int", 1, "four-axle cars coupled in the train (the seed: 1 and 3), 81.5 in wheel to wheel", low=1, high=20, gridable=True, bridges=("truss",)),
+    Param("spring_stiffness", "Vehicle", "k_y", "float", 7000.0, "vertical spring per wheel, primary and secondary in series (the seed: 7,000 lb/in)", units=("lb/in", "kN/m"), low=0.0, open_low=True, high=1e7, gridable=True, bridges=("truss",)),
+    Param("sprung_mass_ratio", "Vehicle", "M_s/M_s0", "float", 1.0, "the car's sprung mass (body and truck frames) over the seed's (28.2 kip a wheel)", low=0.0, open_low=True, high=5.0, gridable=True, bridges=("truss",)),
     # --------------------------------------------------------------- Solver
-    Param("steps", "Solver", "N", "int", 600, "time steps over the front axle's crossing (the seed: 400, 600, 800)", low=2, high=500000, gridable=True),
-    Param("newmark_beta", "Solver", "β", "fraction", 0.25, "Newmark's β: 1/4 unconditionally stable (default), 1/6 linear acceleration (the seed)", low=0.0, high=0.5, open_low=True, gridable=True),
+    Param("steps", "Solver", "N", "int", 600, "time steps over the front axle's crossing (the seed: 400, 600, 800)", low=2, high=500000, gridable=True, bridges=('beam', 'truss')),
+    Param("newmark_beta", "Solver", "β", "fraction", 0.25, "Newmark's β: 1/4 unconditionally stable (default), 1/6 linear acceleration (the seed)", low=0.0, high=0.5, open_low=True, gridable=True, bridges=('beam', 'truss')),
     Param("friction_rule", "Solver", "rule", "choice", "exact", "exact: return mapping of the slider; seed: the four-case rule of Art. 9.2", choices=("exact", "seed"), gridable=True),
-    Param("maxima_sampling", "Solver", "sampling", "choice", "every step", "every step, or the seed's every N/100 steps (Art. 17)", choices=("every step", "every N/100 steps")),
-    Param("free_vibration", "Solver", "t_free/T_b", "float", 0.0, "free vibration after the last axle leaves, in fundamental periods", low=0.0, high=100.0),
+    Param("maxima_sampling", "Solver", "sampling", "choice", "every step", "every step, or the seed's every N/100 steps (Art. 17)", choices=("every step", "every N/100 steps"), bridges=('beam', 'truss')),
+    Param("free_vibration", "Solver", "t_free/T_b", "float", 0.0, "free vibration after the last axle leaves, in fundamental periods", low=0.0, high=100.0, bridges=('beam', 'truss')),
     # -------------------------------------------------------------- Outputs
-    Param("effects", "Outputs", "effects", "text", "all", "effects to report: all, or a list such as Dc; Mc; M2; R2 (D1 Dc D4 M1 M2 Mc M3 M4 R1-R4)", column=False),
-    Param("keep_histories", "Outputs", "histories", "choice", "all", "which cases keep full histories: all, none, or those listed below", choices=("all", "none", "listed"), column=False),
-    Param("history_cases", "Outputs", "cases", "list", None, "case numbers (1, 2, …) whose histories are kept when keep_histories is listed", low=1, column=False),
-    Param("code_allowances", "Outputs", "codes", "text", "AASHTO Standard; AASHTO LRFD", "impact allowances the report compares with: AASHTO Standard; AASHTO LRFD", column=False),
+    Param("effects", "Outputs", "effects", "text", "all", "effects to report: all, or a list such as Dc; Mc; M2; R2 (beam: D1 Dc D4 M1 M2 Mc M3 M4 R1-R4; truss: member labels such as L2U2, and D_L1-D_L5)", column=False, bridges=('beam', 'truss')),
+    Param("keep_histories", "Outputs", "histories", "choice", "all", "which cases keep full histories: all, none, or those listed below", choices=("all", "none", "listed"), column=False, bridges=('beam', 'truss')),
+    Param("history_cases", "Outputs", "cases", "list", None, "case numbers (1, 2, …) whose histories are kept when keep_histories is listed", low=1, column=False, bridges=('beam', 'truss')),
+    Param("code_allowances", "Outputs", "codes", "text", "AASHTO Standard; AASHTO LRFD", "impact allowances the report compares with: AASHTO Standard; AASHTO LRFD (beam); AREMA; EN 1991-2 (truss)", column=False, bridges=('beam', 'truss')),
 )
 BY_NAME = {p.name: p for p in PARAMS}
 SHEETS = ("Study", "Bridge", "Vehicle", "Solver", "Outputs")
@@ -195,6 +206,16 @@ EFFECT_NAMES = ("D1", "Dc", "D4", "M1", "M2", "Mc", "M3", "M4", "R1", "R2", "R3"
 CODE_CHOICES = ("AASHTO Standard", "AASHTO LRFD")
 
 
-def case_columns() -> tuple[str, ...]:
-    """The parameter columns of the case table, in declaration order."""
-    return tuple(p.name for p in PARAMS if p.column)
+def case_columns(bridge: str = "beam") -> tuple[str, ...]:
+    """The parameter columns of the case table of a ``bridge`` study, in declaration order."""
+    return tuple(p.name for p in PARAMS if p.column and bridge in p.bridges)
+
+
+def params_of(bridge: str) -> tuple[Param, ...]:
+    return tuple(p for p in PARAMS if bridge in p.bridges)
+
+
+TRUSS_CODE_CHOICES = ("AREMA", "EN 1991-2")
+# Defaults of a truss study where they differ from a beam study's
+TRUSS_DEFAULTS: dict[str, object] = {"speed_parameter": (60.0, "mph"), "steps": 8000, "code_allowances": "AREMA; EN 1991-2",
+                                     "maxima_sampling": "every step"}  # fmt: skip

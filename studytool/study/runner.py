@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 
 from studytool.errors import StudytoolError
-from studytool.study.cases import run_case
+from studytool.study.cases import run_case, run_truss_case
 from studytool.study.params import EFFECT_NAMES, case_columns
 from studytool.study.sheet import SOLVER_VERSION, StudySpec
 from studytool.study.store import ResultStore, atomic_path, atomic_write_bytes
@@ -68,12 +68,20 @@ class RunSummary:
     out_dir: str
 
 
-def result_columns() -> list[str]:
+def effect_names(bridge: str = "beam") -> tuple[str, ...]:
+    if bridge == "truss":
+        from studytool.study.sheet import truss_effect_names
+
+        return truss_effect_names()
+    return EFFECT_NAMES
+
+
+def result_columns(bridge: str = "beam") -> list[str]:
     """Result columns of `cases.csv` after the inputs (documented in docs/results.md)."""
     cols = ["status", "error", "fundamental_period", "time_step", "steps_run"]
     for i in range(1, MAX_AXLES + 1):
         cols += [f"P{i}_af", f"P{i}_xi"]
-    for name in EFFECT_NAMES:
+    for name in effect_names(bridge):
         cols += [f"{name}_static_max", f"{name}_dynamic_max", f"{name}_af", f"{name}_xi", f"{name}_impact"]
     return cols
 
@@ -88,9 +96,10 @@ def _summary(record: dict[str, object], result) -> dict[str, object]:  # type: i
     for i in range(MAX_AXLES):
         row[f"P{i + 1}_af"] = float(paf[i]) if i < paf.size else math.nan
         row[f"P{i + 1}_xi"] = float(pxi[i]) if i < pxi.size else math.nan
-    # The study's bridge has L = EI = 1 (centre span, its flexural rigidity), so the seed's
-    # normalisations W·L³/EI (deflections), W·L (moments) and W (reactions) all divide by W.
-    weight = float(result.static_loads.sum())
+    # A beam study's bridge has L = EI = 1 (centre span, its flexural rigidity), so the seed's
+    # normalisations W·L³/EI (deflections), W·L (moments) and W (reactions) all divide by W;
+    # a truss study reports member forces in lb and deflections in inches, as its seed.
+    weight = float(result.static_loads.sum()) if record.get("bridge", "beam") == "beam" else 1.0
     for name, m in result.maxima().items():
         row[f"{name}_static_max"] = m.sense * m.max_static / weight
         row[f"{name}_dynamic_max"] = m.sense * m.max_dynamic / weight
@@ -133,7 +142,8 @@ def run_chunk(records: list[dict[str, object]], settings: dict[str, object]) -> 
                 if fault == "raise":
                     msg = "injected fault"
                     raise RuntimeError(msg)
-                result = run_case(record, str(settings["maxima_sampling"]), float(settings["free_vibration"]))  # type: ignore[arg-type]
+                run = run_truss_case if record.get("bridge") == "truss" else run_case
+                result = run(record, str(settings["maxima_sampling"]), float(settings["free_vibration"]))  # type: ignore[arg-type]
                 row = {**base, **_summary(record, result)}
                 hist = _history(result) if record["case_id"] in settings["histories"] else None  # type: ignore[operator]
             except Exception as exc:  # noqa: BLE001 - a failing case never kills the batch
@@ -150,16 +160,22 @@ def _is_worker_death(exc: BaseException) -> bool:
 
 
 def _isolated(records: list[dict[str, object]], settings: dict[str, object]):  # type: ignore[no-untyped-def]
-    """Run a chunk in a fresh worker process; None if the process died."""
-    from joblib.externals.loky import get_reusable_executor
+    """Run a chunk in a fresh worker process of its own; None if the process died.
 
-    executor = get_reusable_executor(max_workers=1, reuse=False)
+    A dedicated one-process pool (not loky's global reusable executor, which joblib
+    shares and manages) so that a death here leaves the batch's pool alone.
+    """
+    from joblib.externals.loky.process_executor import ProcessPoolExecutor
+
+    executor = ProcessPoolExecutor(max_workers=1)
     try:
         return executor.submit(run_chunk, records, settings).result()
     except Exception as exc:
         if _is_worker_death(exc):
             return None
         raise
+    finally:
+        executor.shutdown(wait=True, kill_workers=True)
 
 
 def _recover(records: list[dict[str, object]], settings: dict[str, object]):  # type: ignore[no-untyped-def]
@@ -232,8 +248,9 @@ def _history_ids(spec: StudySpec, cases: pd.DataFrame) -> set[str]:
 
 
 def _records(cases: pd.DataFrame) -> list[dict[str, object]]:
-    cols = ["case_id", "case", *case_columns()]
-    return [dict(zip(cols, row, strict=True)) for row in cases[cols].itertuples(index=False, name=None)]
+    bridge = "truss" if "cars" in cases.columns else "beam"
+    cols = ["case_id", "case", *case_columns(bridge)]
+    return [{"bridge": bridge, **dict(zip(cols, row, strict=True))} for row in cases[cols].itertuples(index=False, name=None)]
 
 
 def write_tables(store: ResultStore, cases: pd.DataFrame) -> pd.DataFrame:
@@ -245,7 +262,7 @@ def write_tables(store: ResultStore, cases: pd.DataFrame) -> pd.DataFrame:
     n = len(cases)
     position = {cid: i for i, cid in enumerate(cases.case_id)}
     text_cols = ("status", "error")
-    cols = result_columns()
+    cols = result_columns("truss" if "cars" in cases.columns else "beam")
     data: dict[str, np.ndarray] = {c: (np.full(n, "", dtype=object) if c in text_cols else np.full(n, np.nan)) for c in cols}
     data["status"][:] = "pending"
     for row in store.read_rows():
@@ -262,7 +279,8 @@ def write_tables(store: ResultStore, cases: pd.DataFrame) -> pd.DataFrame:
     table = pd.concat([cases.reset_index(drop=True), pd.DataFrame(data)], axis=1)
     del data, position
     for col in ("tire_frequency_ratio", "series_frequency_ratio"):
-        table[col] = pd.to_numeric(table[col])
+        if col in table:
+            table[col] = pd.to_numeric(table[col])
     with atomic_path(store.root / "cases.csv") as tmp:
         table.to_csv(tmp, index=False)
     with atomic_path(store.root / "cases.parquet") as tmp:

@@ -30,10 +30,11 @@ from studytool.study.params import (
     BY_NAME,
     CODE_CHOICES,
     EFFECT_NAMES,
-    PARAMS,
+    TRUSS_CODE_CHOICES,
     SHEETS,
     ConversionError,
     Param,
+    params_of,
     Reference,
     case_columns,
     from_dimensionless,
@@ -54,6 +55,7 @@ NAME_RE = re.compile(r"^[A-Za-z0-9_-]{1,64}$")
 class StudySpec:
     """A validated study: identity, the base values (dimensionless), the grid, outputs and report options."""
 
+    bridge: str
     name: str
     title: str
     prepared_by: str
@@ -309,6 +311,7 @@ class _Reader:
         self.source: dict[str, str] = {}
         self.units: dict[str, str] = {}
         self.failed: set[str] = set()
+        self.bridge = "beam"
         self.ref = Reference()
 
     # convert a value given in the parameter's unit to dimensionless; record problems at ``where``
@@ -339,12 +342,40 @@ class _Reader:
         return _canonical(p, result)
 
 
-_UNIT_SET = {"α", "mph", "km/h", "ft/s", "m/s", "W/W_b", "kips", "kN", "f/f_b", "Hz", "ℓ/L", "ft", "m"}
+_UNIT_SET = {"α", "mph", "km/h", "ft/s", "m/s", "W/W_b", "kips", "kN", "f/f_b", "Hz", "ℓ/L", "ft", "m", "lb/in", "kN/m"}
 _DIMLESS = ("α", "W/W_b", "f/f_b", "ℓ/L")
 
 
+def _bridge_kind(reader: _Reader, sheets: dict[str, _Sheet]) -> str:
+    """The study's bridge model, from the Study sheet's ``bridge`` row (beam if absent)."""
+    ws = sheets.get("Study")
+    if ws is None or ws.too_big:
+        return "beam"
+    for row in ws.rows():
+        if row >= tpl.FIRST_ROW and str(ws.get(row, 1) or "").strip() == "bridge":
+            value = ws.get(row, 2)
+            if value is None:
+                return "beam"
+            parsed, expected = parse_scalar(BY_NAME["bridge"], value)
+            if expected is not None:
+                reader.problems.add(ws.addr(row, 2), value, expected)
+                return "beam"
+            return str(parsed)
+    return "beam"
+
+
+def truss_reference() -> Reference:
+    """The truss seed's reference values: its span and fundamental frequency (for speeds in mph)."""
+    from studytool.examples import seed_truss_deck
+
+    model = seed_truss_deck().model()
+    return Reference(span_m=model.length * 0.0254, weight_n=None, frequency_hz=float(model.truss_frequencies()[0]))
+
+
 def _parameter_sheets(reader: _Reader, sheets: dict[str, _Sheet]) -> None:
-    by_sheet: dict[str, list[Param]] = {s: [p for p in PARAMS if p.sheet == s] for s in SHEETS}
+    reader.bridge = _bridge_kind(reader, sheets)
+    own = params_of(reader.bridge)
+    by_sheet: dict[str, list[Param]] = {s: [p for p in own if p.sheet == s] for s in SHEETS}
     raw: dict[str, tuple[object, str, str]] = {}  # name -> (value, unit, cell)
     for sheet in SHEETS:
         ws = sheets.get(sheet)
@@ -393,7 +424,9 @@ def _parameter_sheets(reader: _Reader, sheets: dict[str, _Sheet]) -> None:
         factor = {"ft": 0.3048, "m": 1.0, "kips": 4448.2216152605, "kN": 1000.0, "Hz": 1.0}[unit]
         refs[name] = float(x) * factor  # type: ignore[arg-type]
     reader.ref = Reference(refs.get("center_span"), refs.get("center_span_weight"), refs.get("fundamental_frequency"))
-    for p in PARAMS:
+    if reader.bridge == "truss":
+        reader.ref = truss_reference()
+    for p in own:
         value, unit, cell = raw.get(p.name, (None, p.units[0], f"{p.sheet}!B?"))
         reader.units[p.name] = unit
         if p.name in ("center_span", "center_span_weight", "fundamental_frequency"):
@@ -437,7 +470,7 @@ def _grid(reader: _Reader, ws: _Sheet | None) -> tuple[str, list[tuple[str, tupl
             reader.problems.add(ws.addr(tpl.GRID_LIMIT_ROW, 2), v, "a whole number of cases, 1 or more")
         else:
             limit = int(x)
-    gridable = [p.name for p in PARAMS if p.gridable]
+    gridable = [p.name for p in params_of(reader.bridge) if p.gridable]
     seen: dict[str, str] = {}
     for row in ws.rows():
         if row <= tpl.GRID_HEADER_ROW:
@@ -450,6 +483,8 @@ def _grid(reader: _Reader, ws: _Sheet | None) -> tuple[str, list[tuple[str, tupl
             continue
         name = str(name).strip()
         p = BY_NAME.get(name)
+        if p is not None and reader.bridge not in p.bridges:
+            p = None
         if p is None or not p.gridable:
             what = "a parameter that cannot be varied" if p else repr(name)
             reader.problems.add(ws.addr(row, 1), what, "a parameter that can be varied: " + ", ".join(gridable), raw=True)
@@ -516,8 +551,8 @@ def _explicit_cases(reader: _Reader, ws: _Sheet | None) -> list[tuple[dict[str, 
         if name is None:
             continue
         p = BY_NAME.get(str(name).strip())
-        if p is None or not p.gridable:
-            reader.problems.add(ws.addr(1, col), name, "a parameter that can be varied (see the Grid sheet's list)")
+        if p is None or not p.gridable or reader.bridge not in p.bridges:
+            reader.problems.add(ws.addr(1, col), name, f"a parameter of a {reader.bridge} study that can be varied (see the Grid sheet's list)")
             continue
         header[col] = p
     for row in ws.rows():
@@ -597,17 +632,24 @@ def case_id(values: dict[str, object]) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
+def truss_effect_names() -> tuple[str, ...]:
+    from studytool.examples import seed_truss_deck
+
+    return tuple(e.name for e in seed_truss_deck().model().effects)
+
+
 def _outputs(reader: _Reader) -> tuple[tuple[str, ...], str, tuple[int, ...], tuple[str, ...]]:
     base, src = reader.base, reader.source
+    known = EFFECT_NAMES if reader.bridge == "beam" else truss_effect_names()
     text = str(base["effects"] or "all").strip()
     if text.lower() == "all":
-        effects = EFFECT_NAMES
+        effects = known
     else:
         items = [t.strip() for t in re.split(r"[;,\s]+", text) if t.strip()]
-        lookup = {e.lower(): e for e in EFFECT_NAMES}
+        lookup = {e.lower(): e for e in known}
         bad = [t for t in items if t.lower() not in lookup]
         if bad or not items:
-            reader.problems.add(src["effects"], text, "all, or effects from " + ", ".join(EFFECT_NAMES))
+            reader.problems.add(src["effects"], text, "all, or effects from " + ", ".join(known))
         effects = tuple(lookup[t.lower()] for t in items if t.lower() in lookup)
     hist = base["keep_histories"] or "all"
     cases = tuple(int(x) for x in (base["history_cases"] or ()))
@@ -616,11 +658,14 @@ def _outputs(reader: _Reader) -> tuple[tuple[str, ...], str, tuple[int, ...], tu
     if hist == "listed" and not cases:
         reader.problems.add(src["history_cases"], "blank", "the case numbers whose histories are kept (keep_histories is listed)")
     codes_text = str(base["code_allowances"] or "").strip()
+    if reader.bridge == "truss" and codes_text == BY_NAME["code_allowances"].default:
+        codes_text = "; ".join(TRUSS_CODE_CHOICES)
     codes = tuple(t.strip() for t in codes_text.split(";") if t.strip())
-    lookup = {c.lower(): c for c in CODE_CHOICES}
+    choices = CODE_CHOICES if reader.bridge == "beam" else TRUSS_CODE_CHOICES
+    lookup = {c.lower(): c for c in choices}
     for c in codes:
         if c.lower() not in lookup:
-            reader.problems.add(src["code_allowances"], codes_text, "code allowances from: " + "; ".join(CODE_CHOICES))
+            reader.problems.add(src["code_allowances"], codes_text, f"code allowances of a {reader.bridge} study from: " + "; ".join(choices))
             break
     return effects, str(hist), cases, tuple(lookup[c.lower()] for c in codes if c.lower() in lookup)
 
@@ -649,10 +694,11 @@ def load_study(path: str | Path) -> tuple[StudySpec, pd.DataFrame]:
     rule, grid, limit, confirm = _grid(reader, sheets.get("Grid"))
     explicit = _explicit_cases(reader, sheets.get("Cases"))
     effects, hist, hist_cases, codes = _outputs(reader)
-    columns = case_columns()
+    columns = case_columns(reader.bridge)
+    beam = reader.bridge == "beam"
     base = {k: reader.base[k] for k in columns}
     base_src = {k: reader.source[k] for k in columns}
-    if not grid and not explicit:
+    if not grid and not explicit and beam:
         _check_case(reader, base, base_src, skip=reader.failed)
     if reader.problems.items:
         raise StudySheetError(reader.problems.items)
@@ -697,18 +743,19 @@ def load_study(path: str | Path) -> tuple[StudySpec, pd.DataFrame]:
         grid_part.insert(0, "source", "grid")
         parts.append(grid_part)
         grid_src = {n: where for n, _, where in grid}
-        for row in grid_part[list(_CHECKED)].drop_duplicates().itertuples(index=False, name=None):
+        for row in (grid_part[list(_CHECKED)].drop_duplicates().itertuples(index=False, name=None) if beam else ()):
             _check_case(reader, {**base, **dict(zip(_CHECKED, row, strict=True))}, {**base_src, **grid_src})
             if len(reader.problems.items) > 200:
                 break
     if explicit:
         rows = [{"source": label, **base, **values} for values, _, label in explicit]
         parts.append(pd.DataFrame.from_records(rows, columns=["source", *columns]))
-        for values, sources, _ in explicit:
+        for values, sources, _ in explicit if beam else ():
             _check_case(reader, {**base, **values}, {**base_src, **sources})
     if not parts:
         parts.append(pd.DataFrame.from_records([{"source": "sheets", **base}], columns=["source", *columns]))
-        _check_case(reader, base, base_src)
+        if beam:
+            _check_case(reader, base, base_src)
     if reader.problems.items:
         raise StudySheetError(reader.problems.items)
     frame = pd.concat(parts, ignore_index=True) if len(parts) > 1 else parts[0]
@@ -724,14 +771,17 @@ def load_study(path: str | Path) -> tuple[StudySpec, pd.DataFrame]:
     frame.insert(0, "case_id", ids)
     frame = frame.drop_duplicates("case_id", keep="first").reset_index(drop=True)
     frame.insert(1, "case", np.arange(1, len(frame) + 1))
-    frame["axle_spacing_ratios"] = [
-        "; ".join(f"{x:g}" for x in v) if isinstance(v, tuple) else v for v in frame["axle_spacing_ratios"]
-    ]
+    if beam:
+        frame["axle_spacing_ratios"] = [
+            "; ".join(f"{x:g}" for x in v) if isinstance(v, tuple) else v for v in frame["axle_spacing_ratios"]
+        ]
     frame = frame.infer_objects()
-    frame["axles"] = frame["axles"].astype(int)
+    if beam:
+        frame["axles"] = frame["axles"].astype(int)
     records = frame  # the table of cases
     digest = hashlib.sha256(path.read_bytes()).hexdigest()
     spec = StudySpec(
+        bridge=reader.bridge,
         name=str(reader.base["study_name"]),
         title=str(reader.base["title"] or ""),
         prepared_by=str(reader.base["prepared_by"] or ""),

@@ -14,7 +14,7 @@ from openpyxl.worksheet.datavalidation import DataValidation
 from openpyxl.worksheet.worksheet import Worksheet
 
 from studytool.errors import StudySheetError
-from studytool.study.params import PARAMS, SHEETS, Param
+from studytool.study.params import PARAMS, SHEETS, TRUSS_DEFAULTS, Param, params_of
 
 INPUT_FILL = PatternFill("solid", fgColor="FFF6D5")
 HEADER_FILL = PatternFill("solid", fgColor="DCE6F1")
@@ -33,6 +33,10 @@ DEFAULT_CASE_LIMIT = 20000
 GRID_ROWS = 12  # prepared (validated) rows of the Grid sheet
 CASE_ROWS = 50
 
+TRUSS_TITLES = {
+    "Bridge": "Bridge — single-track railway truss, 6 × 26 ft (the railway truss seed, geometry reconstructed)",
+    "Vehicle": "Vehicle — four-axle railway cars with bounce, pitch and roll (the seed's Appendix A)",
+}
 SHEET_TITLES = {
     "Study": "Study — name and description",
     "Bridge": "Bridge — three-span continuous beam a·L, L, a·L (Huang & Veletsos 1960, Fig. 5)",
@@ -89,12 +93,12 @@ def _list_validation(ws: Worksheet, formula: str, cells: str, prompt: str) -> No
     dv.add(cells)
 
 
-def _write_lists(wb: Workbook) -> dict[str, str]:
+def _write_lists(wb: Workbook, bridge: str = "beam") -> dict[str, str]:
     """A hidden sheet of the dropdown lists; returns list name → absolute range."""
     ws = wb.create_sheet("Lists")
     ws.sheet_state = "hidden"
     lists: dict[str, tuple[str, ...]] = {
-        "gridable": tuple(p.name for p in PARAMS if p.gridable),
+        "gridable": tuple(p.name for p in params_of(bridge) if p.gridable),
         "rules": GRID_RULES,
         "yesno": ("no", "yes"),
     }
@@ -108,19 +112,26 @@ def _write_lists(wb: Workbook) -> dict[str, str]:
     return refs
 
 
-def _parameter_sheet(wb: Workbook, sheet: str) -> None:
+def _parameter_sheet(wb: Workbook, sheet: str, bridge: str = "beam") -> None:
     ws = wb.create_sheet(sheet)
-    ws.cell(row=1, column=1, value=SHEET_TITLES[sheet]).font = TITLE_FONT
+    title = TRUSS_TITLES.get(sheet, SHEET_TITLES[sheet]) if bridge == "truss" else SHEET_TITLES[sheet]
+    ws.cell(row=1, column=1, value=title).font = TITLE_FONT
     _style_header(ws, HEADER_ROW, COLUMNS)
     row = FIRST_ROW
-    for p in PARAMS:
+    for p in params_of(bridge):
         if p.sheet != sheet:
             continue
+        default, unit_default = _default_text(p), p.units[0]
+        if bridge == "truss" and p.name in TRUSS_DEFAULTS:
+            d = TRUSS_DEFAULTS[p.name]
+            default, unit_default = (d if isinstance(d, tuple) else (d, unit_default))  # type: ignore[misc]
+        if p.name == "bridge":
+            default = bridge
         ws.cell(row=row, column=1, value=p.name).font = HEADER_FONT
-        value = ws.cell(row=row, column=2, value=_default_text(p))
+        value = ws.cell(row=row, column=2, value=default)
         value.fill = INPUT_FILL
         value.alignment = Alignment(horizontal="center")
-        unit = ws.cell(row=row, column=3, value=p.units[0])
+        unit = ws.cell(row=row, column=3, value=unit_default)
         unit.alignment = Alignment(horizontal="center")
         if len(p.units) > 1:
             unit.fill = INPUT_FILL
@@ -136,7 +147,7 @@ def _parameter_sheet(wb: Workbook, sheet: str) -> None:
     ws.freeze_panes = ws.cell(row=FIRST_ROW, column=2)
 
 
-def _grid_sheet(wb: Workbook, refs: dict[str, str]) -> None:
+def _grid_sheet(wb: Workbook, refs: dict[str, str], bridge: str = "beam") -> None:
     ws = wb.create_sheet("Grid")
     ws.cell(row=1, column=1, value="Grid — parameters to vary (values in the unit of each parameter's own sheet)").font = TITLE_FONT
     rows = (
@@ -163,9 +174,9 @@ def _grid_sheet(wb: Workbook, refs: dict[str, str]) -> None:
     ws.freeze_panes = ws.cell(row=GRID_HEADER_ROW + 1, column=1)
 
 
-def _cases_sheet(wb: Workbook) -> None:
+def _cases_sheet(wb: Workbook, bridge: str = "beam") -> None:
     ws = wb.create_sheet("Cases")
-    names = ("case", *(p.name for p in PARAMS if p.gridable))
+    names = ("case", *(p.name for p in params_of(bridge) if p.gridable))
     _style_header(ws, 1, names)
     for r in range(2, CASE_ROWS + 2):
         for c in range(2, len(names) + 1):
@@ -183,8 +194,9 @@ def _printable(ws: Worksheet) -> None:
     ws.page_setup.fitToHeight = 0
 
 
-def build_template() -> Workbook:
-    """The blank study workbook with its instructions, parameter sheets, grid, cases and lists."""
+def build_template(bridge: str = "beam") -> Workbook:
+    """The blank study workbook of a ``bridge`` study (beam or truss): instructions, parameter
+    sheets, grid, cases and lists."""
     wb = Workbook()
     ws = wb.active
     ws.title = "Instructions"
@@ -194,11 +206,11 @@ def build_template() -> Workbook:
         if i == 1:
             cell.font = TITLE_FONT
     ws.column_dimensions["A"].width = 140
-    refs = _write_lists(wb)
+    refs = _write_lists(wb, bridge)
     for sheet in SHEETS:
-        _parameter_sheet(wb, sheet)
-    _grid_sheet(wb, refs)
-    _cases_sheet(wb)
+        _parameter_sheet(wb, sheet, bridge)
+    _grid_sheet(wb, refs, bridge)
+    _cases_sheet(wb, bridge)
     for name in wb.sheetnames:
         _printable(wb[name])
     # keep the hidden Lists sheet last
@@ -225,13 +237,11 @@ def write_template(path: Path, bridge: str = "beam", overwrite: bool = False) ->
     problems = []
     if path.suffix.lower() != ".xlsx":
         problems.append(f"{path.name}: found the extension '{path.suffix}'; expected .xlsx")
-    if bridge != "beam":
-        problems.append(
-            f"--bridge: found '{bridge}'; expected beam (the railway truss model is not available in this version)"
-        )
+    if bridge not in ("beam", "truss"):
+        problems.append(f"--bridge: found '{bridge}'; expected beam or truss")
     if path.exists() and not overwrite:
         problems.append(f"{path}: found an existing file; expected a new file name (or --force to overwrite)")
     if problems:
         raise StudySheetError(problems)
-    save_workbook(build_template(), path)
+    save_workbook(build_template(bridge), path)
     return path
