@@ -107,7 +107,7 @@ def test_contact_dashpot_damps_the_vehicle_bounce():
     """An initial bounce (P(0) = 0.7 P_st) decays across the crossing with a dashpot (ζ ≈ 0.1)."""
     k, c = 27.28, 1.0  # weight 1, g = 1: f_v = 0.83, ζ = c/(2√(k m)) = 0.096
     start = AxleStart(0.7)
-    damped = simulate(BRIDGE, HighwayVehicle.single_axle(1.0, Suspension(k, damping=c), start), speed=0.3, gravity=1.0)
+    damped = simulate(BRIDGE, HighwayVehicle.single_axle(1.0, Suspension(k, tire_damping=c), start), speed=0.3, gravity=1.0)
     plain = simulate(BRIDGE, HighwayVehicle.single_axle(1.0, Suspension(k), start), speed=0.3, gravity=1.0)
     late = damped.xi > 0.75
     assert np.ptp(damped.interaction[late]) < 0.2 * np.ptp(plain.interaction[late])

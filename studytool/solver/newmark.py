@@ -43,6 +43,26 @@ def _law_coefficients(law, mode, kt, ks, flim, us, s_prev, u_prev):  # type: ign
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
+def _damped_coefficients(mode, kt, ks, flim, ct, cs, us0, usd0, u0, ud0, dt):  # type: ignore[no-untyped-def]
+    """Affine law S = c + k·u₁ of an axle with dampers: tire k_t ∥ c_t in series with the
+    suspension k_s ∥ c_s ∥ friction (seed Fig. 2), rates by the trapezoidal rule.
+
+    Stick (or no suspension): u_s frozen, S = k_t (u − u_s) + c_t u̇. Slip with F = σF':
+    u_s₁ = (A u₁ + B)/D from the force balance through the two elements.
+    Returns c, k and the coefficients (A, B, D) of u_s₁ (D = 0 when u_s is frozen).
+    """
+    a = kt + 2.0 * ct / dt
+    e = ct * (-2.0 * u0 / dt - ud0)
+    if np.isinf(ks) or (mode == 0 and flim != 0.0):
+        return -kt * us0 + e, a, 0.0, 0.0, 0.0
+    sigma = 0.0 if flim == 0.0 else float(mode)
+    d = kt + ks + 2.0 * (ct + cs) / dt
+    b = ct * (-2.0 * u0 / dt - ud0 + 2.0 * us0 / dt + usd0) + cs * (2.0 * us0 / dt + usd0) - sigma * flim
+    e_slip = ct * (-2.0 * u0 / dt - ud0 + 2.0 * us0 / dt + usd0)
+    return e_slip - a * b / d, a * (d - a) / d, a, b, d
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
 def _solve_in_place(a, b, n):  # type: ignore[no-untyped-def]
     """Solve a x = b for a small dense system by Gaussian elimination with partial pivoting.
 
@@ -142,7 +162,8 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
     kt,
     ks,
     flim,
-    c_contact,
+    c_tire,
+    c_susp,
     law,
     y0,
     v0,
@@ -233,6 +254,12 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
     qa[0] = np.linalg.solve(m_v, rhs_v)
     mode = np.zeros(nc, dtype=np.int64)
     udot = l_map @ qd0
+    usd = np.zeros(nc)  # rate of the suspension deflection
+    damped = np.zeros(nc, dtype=np.bool_)
+    for i in range(nc):
+        damped[i] = c_tire[i] != 0.0 or c_susp[i] != 0.0
+        if flim[i] == 0.0 and not np.isinf(ks[i]):
+            mode[i] = 1  # μ = 0: always slipping
 
     gv = kveff_inv @ l_map.T  # (nq, nc), constant
     psi = l_map @ gv  # (nc, nc), constant
@@ -346,13 +373,11 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
 
         for _ in range(max_passes):
             for i in range(nc):
-                s_prev_i = s_hist[s, i] - c_contact[i] * udot[i]
-                ci, ki = _law_coefficients(law[i], mode[i], kt[i], ks[i], flim[i], us[i], s_prev_i, u_hist[s, i])
-                if c_contact[i] != 0.0:
-                    # dashpot across the assembly, trapezoidal rate u̇₁ = 2(u₁ − u₀)/Δt − u̇₀
-                    kc = 2.0 * c_contact[i] / dt
-                    ci = ci - kc * u_hist[s, i] - c_contact[i] * udot[i]
-                    ki = ki + kc
+                if damped[i]:
+                    ci, ki, _, _, _ = _damped_coefficients(mode[i], kt[i], ks[i], flim[i], c_tire[i], c_susp[i],
+                                                           us[i], usd[i], u_hist[s, i], udot[i], dt)  # fmt: skip
+                else:
+                    ci, ki = _law_coefficients(law[i], mode[i], kt[i], ks[i], flim[i], us[i], s_hist[s, i], u_hist[s, i])
                 cvec[i] = ci
                 kvec[i] = ki
             for i in range(nc):
@@ -371,15 +396,19 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
             for i in range(nc):
                 if np.isinf(flim[i]) or np.isinf(ks[i]) or flim[i] == 0.0:
                     continue
-                spring = sol[i] - c_contact[i] * (2.0 * (u_new[i] - u_hist[s, i]) / dt - udot[i])
                 if law[i] == LAW_EXACT:
                     if mode[i] == 0:
-                        f = spring - ks[i] * us[i]
+                        f = sol[i] - ks[i] * us[i]  # the suspension damper is still while the slider sticks
                         if abs(f) > flim[i] * (1.0 + 1e-12):
                             mode[i] = 1 if f > 0 else -1
                             changed = True
                     else:
-                        us_new = (kt[i] * u_new[i] - mode[i] * flim[i]) / (kt[i] + ks[i])
+                        if damped[i]:
+                            _, _, a_s, b_s, d_s = _damped_coefficients(mode[i], kt[i], ks[i], flim[i], c_tire[i], c_susp[i],
+                                                                       us[i], usd[i], u_hist[s, i], udot[i], dt)  # fmt: skip
+                            us_new = (a_s * u_new[i] + b_s) / d_s
+                        else:
+                            us_new = (kt[i] * u_new[i] - mode[i] * flim[i]) / (kt[i] + ks[i])
                         if mode[i] * (us_new - us[i]) < 0.0:
                             mode[i] = 0
                             changed = True
@@ -396,18 +425,27 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
             if not changed:
                 break
 
-        # Commit the friction state.
-        if has_friction:
-            for i in range(nc):
-                if np.isinf(flim[i]) or np.isinf(ks[i]) or flim[i] == 0.0:
-                    continue
-                if law[i] == LAW_EXACT:
-                    if mode[i] != 0:
-                        us[i] = (kt[i] * u_new[i] - mode[i] * flim[i]) / (kt[i] + ks[i])
-                elif mode[i] != 0:
-                    du = u_new[i] - u_hist[s, i]
-                    uu[i] += du
-                    ul[i] += du
+        # Commit the suspension state.
+        for i in range(nc):
+            if damped[i]:
+                _, _, a_s, b_s, d_s = _damped_coefficients(mode[i], kt[i], ks[i], flim[i], c_tire[i], c_susp[i],
+                                                           us[i], usd[i], u_hist[s, i], udot[i], dt)  # fmt: skip
+                if d_s != 0.0:
+                    us_new = (a_s * u_new[i] + b_s) / d_s
+                    usd[i] = 2.0 * (us_new - us[i]) / dt - usd[i]
+                    us[i] = us_new
+                else:
+                    usd[i] = 0.0
+                continue
+            if np.isinf(flim[i]) or np.isinf(ks[i]) or flim[i] == 0.0:
+                continue
+            if law[i] == LAW_EXACT:
+                if mode[i] != 0:
+                    us[i] = (kt[i] * u_new[i] - mode[i] * flim[i]) / (kt[i] + ks[i])
+            elif mode[i] != 0:
+                du = u_new[i] - u_hist[s, i]
+                uu[i] += du
+                ul[i] += du
         for i in range(nc):
             tmp_c[i] = bvec[i] + sol[i]
         for i in range(nc):

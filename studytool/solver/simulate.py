@@ -325,6 +325,9 @@ def simulate_crossing(
         uu0 = np.where(np.isfinite(flim), u0 + (flim - f0) / kt, np.inf)
         ul0 = np.where(np.isfinite(flim), u0 - (flim + f0) / kt, -np.inf)
     law = np.full(vehicle.contacts, newmark.LAW_SEED if settings.friction_rule == "seed" else newmark.LAW_EXACT)
+    if settings.friction_rule == "seed" and (np.any(vehicle.tire_damping) or np.any(vehicle.suspension_damping)):
+        msg = "friction_rule: found seed with tire or suspension dampers; the seed's rule has none, use friction_rule exact"
+        raise ModelError(msg)
     target = u0 - d_all[0]
     if vehicle.contact_map_is_identity:
         q0 = target.copy()
@@ -353,7 +356,8 @@ def simulate_crossing(
         np.ascontiguousarray(kt, dtype=float),
         np.ascontiguousarray(ks, dtype=float),
         np.ascontiguousarray(flim, dtype=float),
-        np.ascontiguousarray(vehicle.contact_damping, dtype=float),
+        np.ascontiguousarray(vehicle.tire_damping, dtype=float),
+        np.ascontiguousarray(vehicle.suspension_damping, dtype=float),
         law.astype(np.int64),
         np.zeros(nb),
         np.zeros(nb),

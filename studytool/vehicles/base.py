@@ -30,7 +30,7 @@ class VehicleSystem:
     mass, damping, stiffness: (nq, nq); contact_map L: (nc, nq); offsets,
     static_loads P_st, unsprung_masses m_u, tire_stiffness k_t,
     suspension_stiffness k_s (inf: none), friction_limit F' (inf: never
-    slips), contact_damping: (nc,); tracks: (nc,) deck track of each contact;
+    slips), tire_damping c_t and suspension_damping c_s: (nc,); tracks: (nc,) deck track of each contact;
     initial_spring_force S(0), initial_friction F(0): (nc,); initial_velocity
     q̇(0): (nq,).
     """
@@ -46,7 +46,8 @@ class VehicleSystem:
     tire_stiffness: FloatArray
     suspension_stiffness: FloatArray
     friction_limit: FloatArray
-    contact_damping: FloatArray
+    tire_damping: FloatArray
+    suspension_damping: FloatArray
     initial_spring_force: FloatArray
     initial_friction: FloatArray
     initial_velocity: FloatArray
@@ -111,7 +112,8 @@ def convoy(vehicles: list[VehicleSystem], gaps: list[float]) -> VehicleSystem:
         tire_stiffness=cat("tire_stiffness"),
         suspension_stiffness=cat("suspension_stiffness"),
         friction_limit=cat("friction_limit"),
-        contact_damping=cat("contact_damping"),
+        tire_damping=cat("tire_damping"),
+        suspension_damping=cat("suspension_damping"),
         initial_spring_force=cat("initial_spring_force"),
         initial_friction=cat("initial_friction"),
         initial_velocity=cat("initial_velocity"),

@@ -30,13 +30,16 @@ FRICTION_RULES = ("exact", "seed")
 @dataclass(frozen=True)
 class Suspension:
     """One axle's springs: tire stiffness ``k_t``, series stiffness ``k_ts`` (≤ k_t),
-    friction coefficient ``μ = F'/P_st`` (``math.inf``: never slips), and optional
-    viscous damping ``c`` [force·time/length] across the whole assembly (off by default)."""
+    friction coefficient ``μ = F'/P_st`` (``math.inf``: never slips), and the optional
+    viscous dampers of the seed's full model (Fig. 2; its program neglected them):
+    ``tire_damping`` c_t beside the tire spring and ``suspension_damping`` c_s beside
+    the suspension spring and its friction [force·time/length]; off by default."""
 
     tire_stiffness: float
     series_stiffness: float | None = None
     friction_coefficient: float = math.inf
-    damping: float = 0.0
+    tire_damping: float = 0.0
+    suspension_damping: float = 0.0
 
     def __post_init__(self) -> None:
         kt, kts = self.tire_stiffness, self.series_stiffness
@@ -55,8 +58,12 @@ class Suspension:
         if self.friction_coefficient < math.inf and kts is None:
             msg = "series stiffness k_ts: missing; a finite friction coefficient μ needs the series stiffness"
             raise ModelError(msg)
-        if not self.damping >= 0:
-            msg = f"suspension damping c: found {self.damping}; expected 0 or more"
+        for name in ("tire_damping", "suspension_damping"):
+            if not getattr(self, name) >= 0:
+                msg = f"{name} c: found {getattr(self, name)}; expected 0 or more"
+                raise ModelError(msg)
+        if self.suspension_damping and self.suspension_stiffness == math.inf:
+            msg = "suspension_damping c_s: found a damper without a suspension spring; give the series stiffness k_ts"
             raise ModelError(msg)
 
     @property
