@@ -47,7 +47,7 @@ def baseline_crossing(model, vehicle: VehicleSystem, speed: float, steps: int, *
         z = state[2 * nb : 2 * nb + nq]
         us = state[2 * nb + 2 * nq :]
         x = speed * t - vehicle.offsets
-        q, h = model.contact_operators(x[None, :])
+        q, h = model.contact_operators(x[None, :], vehicle.tracks)
         q, h = q[0], h[0]
         # S = k (z − Q y − H P − u_s) with P = P_st + S, solved for S
         k = np.where(series, kts, kt)
@@ -56,13 +56,21 @@ def baseline_crossing(model, vehicle: VehicleSystem, speed: float, steps: int, *
         s = np.linalg.solve(lhs, rhs)
         return q, s
 
+    m_u = vehicle.unsprung_masses
+
     def rhs(t, state):
         y, v = state[:nb], state[nb : 2 * nb]
         zd = state[2 * nb + nq : 2 * nb + 2 * nq]
         us = state[2 * nb + 2 * nq :]
         q, s = contact(t, state)
-        p = p_st + s
-        acc = (q.T @ p - dyn.stiffness @ y - dyn.damping @ v) / dyn.masses
+        if np.any(m_u):
+            # the wheel sets ride on the deck: P = P_st + S − m_u Q ÿ, so (M + Qᵀ m_u Q) ÿ = Qᵀ(P_st + S) − K y − C ẏ
+            mass = np.diag(dyn.masses) + q.T @ (m_u[:, None] * q)
+            acc = np.linalg.solve(mass, q.T @ (p_st + s) - dyn.stiffness @ y - dyn.damping @ v)
+            p = p_st + s - m_u * (q @ acc)
+        else:
+            p = p_st + s
+            acc = (q.T @ p - dyn.stiffness @ y - dyn.damping @ v) / dyn.masses
         zacc = minv_v @ (-(vehicle.contact_map.T @ s))
         f = s - np.where(slider, ks, 0.0) * us
         excess = np.maximum(np.abs(f) - np.where(slider, flim, np.inf), 0.0)
@@ -81,10 +89,14 @@ def baseline_crossing(model, vehicle: VehicleSystem, speed: float, steps: int, *
     ys = sol.y.T
     p_hist = np.empty((t_eval.size, nc))
     for i, t in enumerate(t_eval):
-        _, s = contact(t, ys[i])
-        p_hist[i] = p_st + s
+        q, s = contact(t, ys[i])
+        if np.any(m_u):
+            acc = rhs(t, ys[i])[nb : 2 * nb]
+            p_hist[i] = p_st + s - m_u * (q @ acc)
+        else:
+            p_hist[i] = p_st + s
     positions = front[:, None] - vehicle.offsets[None, :]
-    amat, bmat, emat = model.effect_operators(positions)
+    amat, bmat, emat = model.effect_operators(positions, vehicle.tracks)
     dynamic = ys[:, :nb] @ amat.T + np.einsum("skc,sc->sk", bmat, p_hist)
     static = np.einsum("skc,c->sk", emat, p_st)
     return front, dynamic, static, p_hist

@@ -118,6 +118,37 @@ def reference_timings():
     return {"from_scratch_ms": median_time(scratch, 100) * 1e3, "within_batch_ms": median_time(in_batch, 500) * 1e3}
 
 
+def truss_train_case(repeats=3):
+    """The truss seed's bridge under three cars at 60 mph: studytool (Δt = 2.5e-4 s) against the baseline."""
+    from studytool import examples
+    from studytool.vehicles.rail import train
+
+    def ours():
+        return examples.seed_truss_run(3)
+
+    t_ours = median_time(lambda: ours().maxima(), 5)
+    res = ours()
+    deck = examples.seed_truss_deck().model()
+    vehicle = train([examples.seed_rail_car()] * 3, examples.SEED_TRAIN_GAP_IN, examples.GRAVITY_IN_S2)
+    speed = 60 * examples.MPH_IN_S
+
+    def base():
+        return baseline_crossing(deck, vehicle, speed, 2000, rtol=1e-4, atol_scale=1e-6)
+
+    front, dyn, stat, _ = base()
+    t_base = median_time(base, repeats)
+    k = [e.name for e in deck.effects].index("D_L3")
+    impact_base = float(np.abs(dyn[:, k]).max() / res.maxima()["D_L3"].max_static - 1)
+    return {
+        "case": "truss, three cars at 60 mph",
+        "studytool_ms": t_ours * 1e3,
+        "studytool_impact_pct": 100 * res.maxima()["D_L3"].impact_factor,
+        "baseline_ms": t_base * 1e3,
+        "baseline_impact_pct": 100 * impact_base,
+        "speedup": t_base / t_ours,
+    }
+
+
 def fit_exponent(xs, ys) -> float:
     return float(np.polyfit(np.log(xs), np.log(ys), 1)[0])
 
@@ -173,7 +204,9 @@ def main() -> None:
           f"→ exponent {sc['exponent_steps']:.2f}")  # fmt: skip
     print("cost against masses, steps ∝ masses:", ", ".join(f"{n}: {t:.2f} ms" for n, t in zip(sc["masses"], sc["time_vs_masses_ms"], strict=True)),
           f"→ exponent {sc['exponent_masses_with_steps']:.2f}")  # fmt: skip
-    print("truss with a three-car train: pending (the railway truss model is not built yet)")
+    results["truss_train"] = tr = truss_train_case()
+    print(f"truss, three cars at 60 mph: studytool {tr['studytool_ms']:.0f} ms (mid-span impact {tr['studytool_impact_pct']:.2f} %), "
+          f"solve_ivp {tr['baseline_ms']:.0f} ms ({tr['baseline_impact_pct']:.2f} %) → {tr['speedup']:.0f}×")  # fmt: skip
     tmp = HERE / "results.json.tmp"
     tmp.write_text(json.dumps(results, indent=2) + "\n", encoding="utf-8")
     tmp.replace(HERE / "results.json")
