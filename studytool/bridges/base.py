@@ -70,3 +70,22 @@ class BridgeModel(Protocol):
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """``A`` (k, n), ``B`` (..., k, c) and static influence ``e`` (..., k, c)."""
         ...
+
+
+class OperatorViews:
+    """``contact_operators`` and ``effect_operators`` as views of a model's ``operators``."""
+
+    def operators(self, positions, tracks=None):  # type: ignore[no-untyped-def]  # pragma: no cover - overridden
+        raise NotImplementedError
+
+    def contact_operators(self, positions: FloatArray, tracks: NDArray[np.int64] | None = None) -> tuple[FloatArray, FloatArray]:
+        """Q (..., c, n) and H (..., c, c)."""
+        q, h, *_ = self.operators(positions, tracks)
+        return q, h
+
+    def effect_operators(
+        self, positions: FloatArray, tracks: NDArray[np.int64] | None = None
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """A (k, n), B (..., k, c) and e (..., k, c): E = A y + B P, E_static = e P_st."""
+        _, _, amat, b, e = self.operators(positions, tracks)
+        return amat, b, e

@@ -22,7 +22,7 @@ from functools import lru_cache
 import numpy as np
 from scipy import linalg
 
-from studytool.bridges.base import Effect, FloatArray
+from studytool.bridges.base import Effect, FloatArray, OperatorViews
 from studytool.errors import ModelError
 
 _MERGE_TOL = 1e-9  # relative: mesh points closer than this (× length) are one node
@@ -171,7 +171,7 @@ def _build_model(beam: ContinuousBeam) -> BeamModel:
     return BeamModel(beam)
 
 
-class BeamModel:
+class BeamModel(OperatorViews):
     """The built lumped-mass beam: masses, stiffness and vectorised influence functions.
 
     Attributes: ``length`` (total), ``dof_positions`` x_r of the masses,
@@ -356,18 +356,6 @@ class BeamModel:
         b = np.moveaxis(b.reshape(-1, c, b.shape[1]), 1, 2).reshape(*shape[:-1], -1, c)
         e_x = np.moveaxis(e_x.reshape(-1, c, e_x.shape[1]), 1, 2).reshape(*shape[:-1], -1, c)
         return q.reshape(*shape, -1), hmat.reshape(*shape, c), self._amat, b, e_x
-
-    def contact_operators(self, positions: FloatArray, tracks: np.ndarray | None = None) -> tuple[FloatArray, FloatArray]:
-        """Q (..., c, n) = K g(x) and H (..., c, c) = δ(xᵢ, xⱼ) − g(xᵢ)ᵀ K g(xⱼ)."""
-        q, h, *_ = self.operators(positions, tracks)
-        return q, h
-
-    def effect_operators(
-        self, positions: FloatArray, tracks: np.ndarray | None = None
-    ) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """A (k, n), B (..., k, c) and e (..., k, c) with E = A y + B P and E_static = e P_st."""
-        _, _, amat, b, e_x = self.operators(positions, tracks)
-        return amat, b, e_x
 
     def static_influence(self, x: FloatArray) -> FloatArray:
         """e(x): every effect under a unit load at each x, (len(x), k)."""

@@ -25,7 +25,7 @@ from functools import lru_cache
 import numpy as np
 from scipy import linalg
 
-from studytool.bridges.base import Effect, FloatArray
+from studytool.bridges.base import Effect, FloatArray, OperatorViews
 from studytool.errors import ModelError
 
 
@@ -179,7 +179,7 @@ def _build_truss(deck: TrussDeck) -> TrussModel:
     return TrussModel(deck)
 
 
-class TrussModel:
+class TrussModel(OperatorViews):
     """The built deck: 2 × n vertical DOFs (truss 1, then truss 2), masses, stiffness, operators.
 
     Effects: every member force of truss 1 (tension +), named by member label, and the
@@ -258,16 +258,6 @@ class TrussModel:
         b = np.zeros((*shape[:-1], len(self.effects), c))
         e = np.einsum("kn,nm,...cm->...kc", self._amat, self._flex, q)
         return q, h, self._amat, b, e
-
-    def contact_operators(self, positions: FloatArray, tracks: np.ndarray | None = None) -> tuple[FloatArray, FloatArray]:
-        q, h, *_ = self.operators(positions, tracks)
-        return q, h
-
-    def effect_operators(
-        self, positions: FloatArray, tracks: np.ndarray | None = None
-    ) -> tuple[FloatArray, FloatArray, FloatArray]:
-        _, _, amat, b, e = self.operators(positions, tracks)
-        return amat, b, e
 
     def static_breakpoints(self) -> FloatArray:
         """Positions where the static influence lines break (the floor-beam joints)."""

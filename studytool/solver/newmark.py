@@ -63,43 +63,8 @@ def _damped_coefficients(mode, kt, ks, flim, ct, cs, us0, usd0, u0, ud0, dt):  #
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
-def _solve_in_place(a, b, n):  # type: ignore[no-untyped-def]
-    """Solve a x = b for a small dense system by Gaussian elimination with partial pivoting.
-
-    ``a`` (n × n) is overwritten; ``b`` (n) becomes x.
-    """
-    for col in range(n):
-        piv = col
-        best = abs(a[col, col])
-        for r in range(col + 1, n):
-            if abs(a[r, col]) > best:
-                best = abs(a[r, col])
-                piv = r
-        if piv != col:
-            for c in range(n):
-                tmp = a[col, c]
-                a[col, c] = a[piv, c]
-                a[piv, c] = tmp
-            tmp = b[col]
-            b[col] = b[piv]
-            b[piv] = tmp
-        inv = 1.0 / a[col, col]
-        for r in range(col + 1, n):
-            f = a[r, col] * inv
-            if f != 0.0:
-                for c in range(col + 1, n):
-                    a[r, c] -= f * a[col, c]
-                b[r] -= f * b[col]
-    for r in range(n - 1, -1, -1):
-        acc = b[r]
-        for c in range(r + 1, n):
-            acc -= a[r, c] * b[c]
-        b[r] = acc / a[r, r]
-
-
-@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
-def _inverse_in_place(a, inv, perm, n):  # type: ignore[no-untyped-def]
-    """inv = a⁻¹ for a small dense matrix: LU with partial pivoting (``a`` is overwritten)."""
+def _lu_factor(a, perm, n):  # type: ignore[no-untyped-def]
+    """LU factors of a small dense matrix in place, with partial pivoting (row order in ``perm``)."""
     for i in range(n):
         perm[i] = i
     for col in range(n):
@@ -124,20 +89,42 @@ def _inverse_in_place(a, inv, perm, n):  # type: ignore[no-untyped-def]
             if f != 0.0:
                 for c in range(col + 1, n):
                     a[r, c] -= f * a[col, c]
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
+def _lu_solve(a, perm, rhs, x, n):  # type: ignore[no-untyped-def]
+    """x = A⁻¹ rhs from the factors of ``_lu_factor``."""
+    for i in range(n):
+        acc = rhs[perm[i]]
+        for k in range(i):
+            acc -= a[i, k] * x[k]
+        x[i] = acc
+    for i in range(n - 1, -1, -1):
+        acc = x[i]
+        for k in range(i + 1, n):
+            acc -= a[i, k] * x[k]
+        x[i] = acc / a[i, i]
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
+def _solve_in_place(a, b, perm, work, n):  # type: ignore[no-untyped-def]
+    """Solve a x = b for a small dense system; ``a`` is overwritten, ``b`` becomes x."""
+    _lu_factor(a, perm, n)
+    for i in range(n):
+        work[i] = b[i]
+    _lu_solve(a, perm, work, b, n)
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
+def _inverse_in_place(a, inv, perm, work, unit, n):  # type: ignore[no-untyped-def]
+    """inv = a⁻¹ for a small dense matrix (``a`` is overwritten)."""
+    _lu_factor(a, perm, n)
     for col in range(n):
-        # solve L U x = P e_col
         for i in range(n):
-            inv[i, col] = 1.0 if perm[i] == col else 0.0
+            unit[i] = 1.0 if i == col else 0.0
+        _lu_solve(a, perm, unit, work, n)
         for i in range(n):
-            acc = inv[i, col]
-            for k in range(i):
-                acc -= a[i, k] * inv[k, col]
-            inv[i, col] = acc
-        for i in range(n - 1, -1, -1):
-            acc = inv[i, col]
-            for k in range(i + 1, n):
-                acc -= a[i, k] * inv[k, col]
-            inv[i, col] = acc / a[i, i]
+            inv[i, col] = work[i]
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
@@ -289,6 +276,8 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
     tmp_c = np.empty(nc)
     ainv_b = np.empty(nc)
     perm = np.empty(nc, dtype=np.int64)
+    work_c = np.empty(nc)
+    unit_c = np.empty(nc)
     if not has_unsprung:
         for i in range(nc):
             amat_inv[i, i] = 1.0
@@ -350,7 +339,7 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
                 for k in range(nb):
                     acc += q_all[s + 1, i, k] * (y_r[k] - yhat[k])
                 bvec[i] -= m_u[i] * ib * acc
-            _inverse_in_place(lhs, amat_inv, perm, nc)
+            _inverse_in_place(lhs, amat_inv, perm, work_c, unit_c, nc)
         for i in range(nc):
             acc = 0.0
             for l in range(nc):
@@ -384,7 +373,7 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
                 for l in range(nc):
                     lhs[i, l] = (1.0 if i == l else 0.0) + kvec[i] * zmat[i, l]
                 sol[i] = cvec[i] + kvec[i] * w[i]
-            _solve_in_place(lhs, sol, nc)
+            _solve_in_place(lhs, sol, perm, work_c, nc)
             for i in range(nc):
                 acc = w[i]
                 for l in range(nc):
