@@ -329,12 +329,12 @@ def run_study(spec: StudySpec, cases: pd.DataFrame, out_dir: str | Path, options
         done = failed = 0
         prior_failed = sum(1 for cid, st in known.items() if st == "failed" and cid in wanted and cid not in todo_ids)
         del known
-        if progress:
-            progress(reused, prior_failed, len(wanted), 0.0)
         client = cluster = None
         try:
             if options.backend == "dask":
                 client, cluster = _dask_client(options, jobs)
+            if progress:
+                progress(reused, prior_failed, len(wanted), 0.0)
             context = _backend_context(options)
             with context:
                 for _, results in _parallel_results(chunks, settings, options, jobs):
