@@ -241,7 +241,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("folder", metavar="out/STUDY")
     p.set_defaults(func=_cmd_status)
     p = sub.add_parser("truss", help="the railway truss seed's example: Table 1 and the curves of Figs. 9-11")
-    p.add_argument("--out", default="out/railway_truss", metavar="DIR", help="folder for the table and the figure")
+    p.add_argument("--out", default="out/truss_example", metavar="DIR", help="folder for the table and the figure")
     p.set_defaults(func=_cmd_truss)
     p = sub.add_parser("demo", help="run the seed's reference case and print its amplification factors")
     p.set_defaults(func=_cmd_demo)
