@@ -154,6 +154,13 @@ def run_chunk(records: list[dict[str, object]], settings: dict[str, object]) -> 
 
 
 # -------------------------------------------------------------- execution
+def _ignore_interrupts() -> None:
+    """Worker processes leave Ctrl-C to the parent, which stops the pool and says what was saved."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _is_worker_death(exc: BaseException) -> bool:
     names = {type(e).__name__ for e in (exc, exc.__cause__, exc.__context__) if e is not None}
     return bool(names & {"TerminatedWorkerError", "BrokenProcessPool", "KilledWorker"})
@@ -167,7 +174,7 @@ def _isolated(records: list[dict[str, object]], settings: dict[str, object]):  #
     """
     from joblib.externals.loky.process_executor import ProcessPoolExecutor
 
-    executor = ProcessPoolExecutor(max_workers=1)
+    executor = ProcessPoolExecutor(max_workers=1, initializer=_ignore_interrupts)
     try:
         return executor.submit(run_chunk, records, settings).result()
     except Exception as exc:
@@ -209,8 +216,8 @@ def _parallel_results(chunks: _LazyChunks, settings: dict[str, object], options:
 
     pending = set(range(len(chunks)))
     try:
-        runner = Parallel(n_jobs=jobs, backend=options.backend if options.backend == "loky" else None,
-                          return_as="generator_unordered", batch_size=1)  # fmt: skip
+        # the backend (and the loky workers' initializer) comes from _backend_context's parallel_config
+        runner = Parallel(n_jobs=jobs, return_as="generator_unordered", batch_size=1)
         for i, res in runner(delayed(tagged)(i, chunks[i]) for i in range(len(chunks))):
             pending.discard(i)
             yield i, res
@@ -388,10 +395,12 @@ def _dask_client(options: RunOptions, jobs: int):  # type: ignore[no-untyped-def
 def _backend_context(options: RunOptions):  # type: ignore[no-untyped-def]
     import contextlib
 
-    if options.backend == "dask":
-        from joblib import parallel_config
+    from joblib import parallel_config
 
+    if options.backend == "dask":
         return parallel_config(backend="dask")
+    if options.backend == "loky":
+        return parallel_config(backend="loky", initializer=_ignore_interrupts)
     return contextlib.nullcontext()
 
 

@@ -165,3 +165,19 @@ def test_full_histories_of_a_large_grid_are_refused_at_validation(tmp_path):
     with pytest.raises(StudySheetError) as err:
         load_study(book)
     assert err.value.problems[0].endswith("found all with 591 cases; expected listed or none for more than 500 cases (a full history takes about 120 kB)")
+
+
+def _sigint_ignored(_):
+    import signal as sig
+
+    return sig.getsignal(sig.SIGINT) == sig.SIG_IGN
+
+
+def test_loky_workers_leave_ctrl_c_to_the_parent():
+    """Ctrl-C reaches the whole process group; the workers must not print their own tracebacks."""
+    from joblib import Parallel, delayed
+
+    from studytool.study.runner import _backend_context
+
+    with _backend_context(RunOptions(backend="loky")):
+        assert all(Parallel(n_jobs=2)(delayed(_sigint_ignored)(i) for i in range(4)))
