@@ -10,12 +10,11 @@ support appear.
 from __future__ import annotations
 
 import datetime as _dt
-import json
 import math
 import shutil
 import subprocess
 import tempfile
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -45,7 +44,6 @@ class ReportData:
     study: dict[str, object]
     table: pd.DataFrame
     histories: dict[str, dict[str, np.ndarray]]
-    context: dict[str, object] = field(default_factory=dict)
 
 
 def _template_dirs(user: Path | None) -> list[Path]:
@@ -383,7 +381,7 @@ def context(data: ReportData, out_dir: Path, verification: bool = True) -> dict[
             "verification": _verification(out_dir) if verification else [],
             "summary": [], "design": [], "sweeps": [],
         }  # fmt: skip
-        return truss_context(data, out_dir, common["verification"], common)
+        return truss_context(data, out_dir, common)
     model = _model_section(study)
     base = dict(study["base"])  # type: ignore[arg-type]
     summary = _summary(ok)
@@ -487,7 +485,3 @@ def print_pdf(html: Path, pdf: Path) -> Path:
             raise ReportError(msg)
         tmp.replace(pdf)
     return pdf
-
-
-def load_json(path: Path) -> object:
-    return json.loads(path.read_text(encoding="utf-8"))

@@ -2,27 +2,20 @@
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pandas as pd
 
 from studytool.report import design, figures
-from studytool.study.params import BY_NAME
 
 KIP = 1000.0
-
-
-def _label(name: str) -> str:
-    p = BY_NAME.get(name)
-    return p.symbol if p else name
 
 
 def _mph(alpha: float, span_in: float, f_b: float) -> float:
     return alpha * 2 * span_in * f_b / (5280 * 12 / 3600)
 
 
-def truss_context(data, out_dir, verification_groups, base_ctx):  # type: ignore[no-untyped-def]
+def truss_context(data, out_dir, base_ctx):  # type: ignore[no-untyped-def]
     """Template context of a truss study (extends the common part ``base_ctx``)."""
     from studytool import examples
 
@@ -124,7 +117,3 @@ def truss_context(data, out_dir, verification_groups, base_ctx):  # type: ignore
         "figures": figs,
         "deflections": deflections,
     }
-
-
-def finite(v: float) -> bool:
-    return v is not None and math.isfinite(v)

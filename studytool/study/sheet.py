@@ -11,7 +11,6 @@ grid and the explicit cases, checks every case for consistency, and returns a
 from __future__ import annotations
 
 import hashlib
-import itertools
 import json
 import math
 import re
@@ -37,7 +36,6 @@ from studytool.study.params import (
     params_of,
     Reference,
     case_columns,
-    from_dimensionless,
     to_dimensionless,
 )
 
@@ -75,9 +73,6 @@ class StudySpec:
     code_allowances: tuple[str, ...]
     maxima_sampling: str
     free_vibration: float
-
-    def base_value(self, name: str) -> object:
-        return dict(self.base)[name]
 
 
 def _shown(token: object) -> object:
@@ -803,11 +798,3 @@ def load_study(path: str | Path) -> tuple[StudySpec, pd.DataFrame]:
         free_vibration=float(reader.base["free_vibration"]),  # type: ignore[arg-type]
     )
     return spec, frame
-
-
-def physical_value(spec: StudySpec, name: str, value: float) -> float | None:
-    """A case's dimensionless value in the unit its sheet row chose (None if that unit is dimensionless)."""
-    unit = dict(spec.units).get(name, "–")
-    if unit in ("–", *_DIMLESS):
-        return None
-    return from_dimensionless(value, unit, spec.reference)

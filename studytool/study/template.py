@@ -14,7 +14,7 @@ from openpyxl.worksheet.datavalidation import DataValidation
 from openpyxl.worksheet.worksheet import Worksheet
 
 from studytool.errors import StudySheetError
-from studytool.study.params import PARAMS, SHEETS, TRUSS_DEFAULTS, Param, params_of
+from studytool.study.params import SHEETS, TRUSS_DEFAULTS, Param, params_of
 
 INPUT_FILL = PatternFill("solid", fgColor="FFF6D5")
 HEADER_FILL = PatternFill("solid", fgColor="DCE6F1")
@@ -152,7 +152,7 @@ def _grid_sheet(wb: Workbook, refs: dict[str, str], bridge: str = "beam") -> Non
     ws.cell(row=1, column=1, value="Grid — parameters to vary (values in the unit of each parameter's own sheet)").font = TITLE_FONT
     rows = (
         (GRID_RULE_ROW, "combine", GRID_RULES[0], "all combinations of the rows below, or zipped value by value", "rules"),
-        (GRID_CONFIRM_ROW, "confirm_large", "no", f"yes to run a grid larger than the case limit", "yesno"),
+        (GRID_CONFIRM_ROW, "confirm_large", "no", "yes to run a grid larger than the case limit", "yesno"),
         (GRID_LIMIT_ROW, "case_limit", DEFAULT_CASE_LIMIT, "the largest grid run without confirmation", None),
     )
     for row, name, value, note, lst in rows:

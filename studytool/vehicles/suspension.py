@@ -73,10 +73,3 @@ class Suspension:
         if kts is None or kts >= kt:
             return math.inf
         return kt * kts / (kt - kts)
-
-    @property
-    def effective_static_stiffness(self) -> float:
-        """The stiffness the axle vibrates on for small motion from rest: k_t, or k_ts if μ = 0."""
-        if self.friction_coefficient == 0 and self.series_stiffness is not None:
-            return self.series_stiffness
-        return self.tire_stiffness
