@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from studytool.solver.simulate import BridgeDynamics, Settings
+from studytool.solver.simulate import BridgeDynamics, Settings, crossing_steps
 from studytool.vehicles.base import VehicleSystem
 
 
@@ -27,7 +27,7 @@ def baseline_crossing(model, vehicle: VehicleSystem, speed: float, steps: int, *
     nb, nq, nc = dyn.masses.size, vehicle.mass.shape[0], vehicle.contacts
     length = float(model.length)
     tail = vehicle.total_length
-    n_total = steps + int(np.ceil(steps * tail / length - 1e-9))
+    n_total = crossing_steps(steps, length, tail)
     front = np.arange(n_total + 1) * (length / steps)
     t_eval = front / speed
     kt, ks, flim = vehicle.tire_stiffness, vehicle.suspension_stiffness, vehicle.friction_limit

@@ -124,17 +124,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return 1 if summary.failed else 0
 
 
-FAMILIES = (
-    ("deflection", ("D1", "Dc", "D4")),
-    ("positive moment", ("M1", "Mc", "M4")),
-    ("negative moment", ("M2", "M3")),
-    ("reaction", ("R1", "R2", "R3", "R4")),
-)
-
-
 def _print_governing(parquet: Path) -> None:
     """The largest amplification factor of each effect family, with its case."""
     import pandas as pd
+
+    from studytool.study.params import EFFECT_FAMILIES as FAMILIES
 
     table = pd.read_parquet(parquet)
     ok = table[table.status == "ok"]

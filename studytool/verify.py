@@ -10,7 +10,6 @@ is written from the same list.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
@@ -18,6 +17,7 @@ import numpy as np
 
 from studytool.bridges.beam import ContinuousBeam, continuous_beam_periods
 from studytool.parametric import SeedLoading, simulate
+from studytool.solver.simulate import crossing_operators, crossing_steps
 
 SEED_ORDER = ("D1", "Dc", "D4", "M1", "M2", "Mc", "M3", "M4", "R1", "R2", "R3", "R4")
 
@@ -129,13 +129,9 @@ TABLE_5_LOOSE = {("two axles", "Mc"), ("two axles", "R1"), ("two axles", "M4"), 
 def static_maxima(loads: tuple[float, ...], offsets: tuple[float, ...], steps: int = 600) -> dict[str, float]:
     """Maximum static effects of axle loads (× W) at offsets (× L) on the seed's grid, normalised as Table 5."""
     model = _seed_bridge().model()
-    length = model.length
-    tail = max(offsets)
-    n_total = steps + math.ceil(steps * tail / length - 1e-9)
-    front = np.arange(n_total + 1) * length / steps
-    x = front[:, None] - np.array(offsets)[None, :]
-    e = model.static_influence(x.ravel()).reshape(x.shape[0], x.shape[1], -1)
-    st = np.einsum("sck,c->sk", e, np.array(loads))
+    n_total = crossing_steps(steps, model.length, max(offsets))
+    ops = crossing_operators(model, np.array(offsets), np.zeros(len(offsets), dtype=int), steps, n_total)
+    st = np.einsum("csk,c->sk", ops.emat, np.array(loads))
     names = [eff.name for eff in model.effects]
     out = {}
     for eff in model.effects:

@@ -23,15 +23,9 @@ import pandas as pd
 from studytool import __version__
 from studytool.errors import ReportError
 from studytool.report import design, figures
-from studytool.study.params import BY_NAME, EFFECT_NAMES, case_columns
+from studytool.study.params import BY_NAME, EFFECT_FAMILIES as FAMILIES, EFFECT_NAMES, case_columns
 from studytool.study.store import ResultStore, atomic_write_text
 
-FAMILIES = (
-    ("deflection", ("D1", "Dc", "D4")),
-    ("positive moment", ("M1", "Mc", "M4")),
-    ("negative moment", ("M2", "M3")),
-    ("reaction", ("R1", "R2", "R3", "R4")),
-)
 REPORT_CASE_ROWS = 200  # per-case tables longer than this stay in results.xlsx and cases.csv
 HISTORY_FIGURE_EFFECTS = ("Dc", "Mc", "M2", "R2")
 FT = 0.3048
@@ -170,6 +164,11 @@ def _codes(study: dict[str, object], a: float) -> list[dict[str, object]]:
     return rows
 
 
+def _group_label(names: list[str], key: tuple[object, ...], which: list[int]) -> str:
+    """"α = 0.150, W/W_b = 0.175": the values that set a group of cases apart."""
+    return ", ".join(f"{_label(names[i])} = {_num(key[i], 3) if not isinstance(key[i], str) else key[i]}" for i in which)
+
+
 def _sweeps(ok: pd.DataFrame, varying: list[str]) -> tuple[str | None, list[dict[str, object]]]:
     """Largest A.F. per effect over the sweep of one parameter, for each combination of the others."""
     if not varying:
@@ -180,7 +179,7 @@ def _sweeps(ok: pd.DataFrame, varying: list[str]) -> tuple[str | None, list[dict
     rows = []
     for key, part in list(groups)[:30]:
         key = key if isinstance(key, tuple) else (key,)
-        label = ", ".join(f"{_label(o)} = {_num(k, 3) if not isinstance(k, str) else k}" for o, k in zip(others, key, strict=True)) or "all cases"
+        label = _group_label(others, key, list(range(len(others)))) or "all cases"
         row = {"group": label, "cases": len(part), "range": f"{_num(part[sweep].min())} – {_num(part[sweep].max())}"}
         row.update({n: float(part[f"{n}_af"].max()) for n in EFFECT_NAMES})
         rows.append(row)
@@ -199,7 +198,7 @@ def _spectrum_figure(ok: pd.DataFrame, x: str, varying: list[str]) -> str | None
     series = []
     for key, (_, part) in zip(keys, chosen, strict=True):
         part = part.sort_values(x).drop_duplicates(x)
-        label = ", ".join(f"{_label(others[i])} = {_num(key[i], 3) if not isinstance(key[i], str) else key[i]}" for i in differ[:3])
+        label = _group_label(others, key, differ[:3])
         series.append((label or "all cases", part[x].to_numpy(float), {n: part[f"{n}_af"].to_numpy(float) for n in EFFECT_NAMES}))
     if not series:
         return None

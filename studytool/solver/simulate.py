@@ -254,6 +254,12 @@ def _coupled_shortest_period(
     return best, where
 
 
+def crossing_steps(n_cross: int, length: float, tail: float) -> int:
+    """Steps until the last contact, ``tail`` behind the first, is at or past the far end
+    of a bridge of ``length`` crossed in ``n_cross`` steps by the first."""
+    return n_cross + math.ceil(n_cross * tail / length - 1e-9)
+
+
 def stability_limit(beta: float) -> float:
     """Largest Δt/T for which Newmark (γ = 1/2) is stable: √(1/(1/4 − β))/(2π); inf for β ≥ 1/4."""
     if beta >= 0.25:
@@ -285,7 +291,7 @@ def simulate_crossing(
     dx = length / n_cross
     dt = dx / speed
     tail = vehicle.total_length
-    n_total = n_cross + math.ceil(n_cross * tail / length - 1e-9)
+    n_total = crossing_steps(n_cross, length, tail)
     n_total += math.ceil(settings.free_vibration * dyn.periods[0] / dt - 1e-9)
 
     s_idx = np.arange(n_total + 1)

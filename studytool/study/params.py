@@ -203,6 +203,12 @@ PARAMS: tuple[Param, ...] = (
 BY_NAME = {p.name: p for p in PARAMS}
 SHEETS = ("Study", "Bridge", "Vehicle", "Solver", "Outputs")
 EFFECT_NAMES = ("D1", "Dc", "D4", "M1", "M2", "Mc", "M3", "M4", "R1", "R2", "R3", "R4")
+EFFECT_FAMILIES = (
+    ("deflection", ("D1", "Dc", "D4")),
+    ("positive moment", ("M1", "Mc", "M4")),
+    ("negative moment", ("M2", "M3")),
+    ("reaction", ("R1", "R2", "R3", "R4")),
+)
 CODE_CHOICES = ("AASHTO Standard", "AASHTO LRFD")
 
 
