@@ -25,7 +25,7 @@ STATUS_OK = 0
 STATUS_DIVERGED = 1
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
+@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"}, inline="always")
 def _law_coefficients(law, mode, kt, ks, flim, us, s_prev, u_prev):  # type: ignore[no-untyped-def]
     """Affine contact law S = c + k·u of one contact in the given mode."""
     kts = kt if np.isinf(ks) else kt * ks / (kt + ks)
@@ -42,7 +42,7 @@ def _law_coefficients(law, mode, kt, ks, flim, us, s_prev, u_prev):  # type: ign
     return s_prev - k * u_prev, k
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
+@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"}, inline="always")
 def _damped_coefficients(mode, kt, ks, flim, ct, cs, us0, usd0, u0, ud0, dt):  # type: ignore[no-untyped-def]
     """Affine law S = c + k·u₁ of an axle with dampers: tire k_t ∥ c_t in series with the
     suspension k_s ∥ c_s ∥ friction (seed Fig. 2), rates by the trapezoidal rule.
@@ -62,7 +62,26 @@ def _damped_coefficients(mode, kt, ks, flim, ct, cs, us0, usd0, u0, ud0, dt):  #
     return e_slip - a * b / d, a * (d - a) / d, a, b, d
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
+@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"}, inline="always")
+def _predict(x, xd, xa, dt, c_pred, g_dt, xhat, xdhat):  # type: ignore[no-untyped-def]
+    """Newmark predictors x̂ = x + Δt ẋ + (½ − β)Δt² ẍ and x̂̇ = ẋ + (1 − γ)Δt ẍ."""
+    dt2 = dt * dt
+    for j in range(x.size):
+        xhat[j] = x[j] + dt * xd[j] + c_pred * dt2 * xa[j]
+        xdhat[j] = xd[j] + g_dt * xa[j]
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"}, inline="always")
+def _matvec(mat, vec, out):  # type: ignore[no-untyped-def]
+    """out = mat · vec for a small dense matrix."""
+    for j in range(out.size):
+        acc = 0.0
+        for k in range(vec.size):
+            acc += mat[j, k] * vec[k]
+        out[j] = acc
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"}, inline="always")
 def _lu_factor(a, perm, n):  # type: ignore[no-untyped-def]
     """LU factors of a small dense matrix in place, with partial pivoting (row order in ``perm``)."""
     for i in range(n):
@@ -91,7 +110,7 @@ def _lu_factor(a, perm, n):  # type: ignore[no-untyped-def]
                     a[r, c] -= f * a[col, c]
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
+@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"}, inline="always")
 def _lu_solve(a, perm, rhs, x, n):  # type: ignore[no-untyped-def]
     """x = A⁻¹ rhs from the factors of ``_lu_factor``."""
     for i in range(n):
@@ -106,7 +125,7 @@ def _lu_solve(a, perm, rhs, x, n):  # type: ignore[no-untyped-def]
         x[i] = acc / a[i, i]
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
+@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"}, inline="always")
 def _solve_in_place(a, b, perm, work, n):  # type: ignore[no-untyped-def]
     """Solve a x = b for a small dense system; ``a`` is overwritten, ``b`` becomes x."""
     _lu_factor(a, perm, n)
@@ -115,7 +134,7 @@ def _solve_in_place(a, b, perm, work, n):  # type: ignore[no-untyped-def]
     _lu_solve(a, perm, work, b, n)
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
+@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"}, inline="always")
 def _inverse_in_place(a, inv, perm, work, unit, n):  # type: ignore[no-untyped-def]
     """inv = a⁻¹ for a small dense matrix (``a`` is overwritten)."""
     _lu_factor(a, perm, n)
@@ -283,21 +302,15 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
             amat_inv[i, i] = 1.0
 
     for s in range(n_steps):
-        # Newmark predictors.
-        for j in range(nb):
-            yhat[j] = y[s, j] + dt * v[s, j] + c_pred * dt2 * a[s, j]
-            vhat[j] = v[s, j] + g_dt * a[s, j]
+        # Newmark predictors and the bridge's free response y_r = Keff⁻¹ r.
+        _predict(y[s], v[s], a[s], dt, c_pred, g_dt, yhat, vhat)
         for j in range(nb):
             acc = m_b[j] * yhat[j] * ib
             if bridge_damped:
                 for k in range(nb):
                     acc += c_b[j, k] * (ig * yhat[k] - vhat[k])
             rb[j] = acc
-        for j in range(nb):
-            acc = 0.0
-            for k in range(nb):
-                acc += keff_inv[j, k] * rb[k]
-            y_r[j] = acc
+        _matvec(keff_inv, rb, y_r)
         # G = Keff⁻¹ Qᵀ and Φ = Q G + H
         for j in range(nb):
             for i in range(nc):
@@ -311,9 +324,7 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
                 for k in range(nb):
                     acc += q_all[s + 1, i, k] * g[k, l]
                 phi[i, l] = acc
-        for j in range(nq):
-            qhat[j] = q[s, j] + dt * qd[s, j] + c_pred * dt2 * qa[s, j]
-            qdhat[j] = qd[s, j] + g_dt * qa[s, j]
+        _predict(q[s], qd[s], qa[s], dt, c_pred, g_dt, qhat, qdhat)
         for j in range(nq):
             acc = 0.0
             for k in range(nq):
@@ -321,11 +332,7 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
                 if vehicle_damped:
                     acc += c_v[j, k] * (ig * qhat[k] - qdhat[k])
             rv[j] = acc
-        for j in range(nq):
-            acc = 0.0
-            for k in range(nq):
-                acc += kveff_inv[j, k] * rv[k]
-            q_r[j] = acc
+        _matvec(kveff_inv, rv, q_r)
 
         # Contact forces P = A⁻¹ (b + S); shortening u = w − Z S. With unsprung masses,
         # P = P_st + S − m_u ÿ_P (seed Eq. 6), ÿ_P = Q ÿ = (Q y − Q ŷ)/(βΔt²), y = y_r + G P.
