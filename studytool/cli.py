@@ -115,7 +115,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         f"{summary.total} cases: {summary.computed} computed, {summary.reused} reused from the store, "
         f"{summary.failed} failed ({summary.elapsed:.1f} s); results in {out}/cases.csv"
     )
-    _print_governing(out / "cases.parquet")
+    _print_governing(out / "cases.parquet", spec.bridge)
     if not args.no_report:
         from studytool.report.builder import build_report
 
@@ -124,7 +124,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return 1 if summary.failed else 0
 
 
-def _print_governing(parquet: Path) -> None:
+def _print_governing(parquet: Path, bridge: str) -> None:
     """The largest amplification factor of each effect family, with its case."""
     import pandas as pd
 
@@ -134,7 +134,7 @@ def _print_governing(parquet: Path) -> None:
     ok = table[table.status == "ok"]
     if ok.empty:
         return
-    if "cars" in table.columns:  # a truss study: impact factors of the deflections and the members
+    if bridge == "truss":  # impact factors of the deflections and the members
         impacts = {c[: -len("_impact")]: ok[c].max() for c in table.columns if c.endswith("_impact")}
         defl = {k: v for k, v in impacts.items() if k.startswith("D_")}
         members = {k: v for k, v in impacts.items() if not k.startswith("D_") and v == v}

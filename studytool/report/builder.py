@@ -98,9 +98,9 @@ def load(out_dir: Path) -> ReportData:
     return ReportData(study, table, histories)
 
 
-def _varying(table: pd.DataFrame) -> list[str]:
+def _varying(table: pd.DataFrame, bridge: str) -> list[str]:
     out = []
-    for col in case_columns("truss" if "cars" in table.columns else "beam"):
+    for col in case_columns(bridge):
         values = table[col].astype(str).unique()
         if len(values) > 1:
             out.append(col)
@@ -366,7 +366,7 @@ def context(data: ReportData, out_dir: Path, verification: bool = True) -> dict[
     if ok.empty:
         msg = f"{out_dir}: no case finished (found {len(failed)} failed); nothing to report"
         raise ReportError(msg)
-    varying = _varying(table)
+    varying = _varying(table, str(data.study.get("bridge", "beam")))
     study = data.study
     if study.get("bridge") == "truss":
         from studytool.report.truss_report import truss_context

@@ -121,16 +121,34 @@ def _model_cache(model: BridgeModel) -> dict[object, object]:
     return cache
 
 
+CACHE_KIND_LIMIT = 16  # entries of one kind kept per model: memory stays bounded across very different studies
+
+
+def _cached(model: BridgeModel, key: tuple[object, ...], build: Callable[[], object]) -> object:
+    """``build()`` once per model and ``key`` (key[0] names the kind); the oldest half of a kind
+    is dropped when it reaches ``CACHE_KIND_LIMIT`` entries."""
+    cache = _model_cache(model)
+    hit = cache.get(key)
+    if hit is None:
+        same_kind = [k for k in cache if isinstance(k, tuple) and k[0] == key[0]]
+        if len(same_kind) >= CACHE_KIND_LIMIT:
+            for k in same_kind[: CACHE_KIND_LIMIT // 2]:
+                del cache[k]
+        hit = cache[key] = build()
+    return hit
+
+
 def modal_analysis(model: BridgeModel) -> tuple[FloatArray, FloatArray]:
     """Circular frequencies ω_n (ascending) and mass-normalised modes of a bridge model (cached)."""
-    cache = _model_cache(model)
-    if "modes" not in cache:
+
+    def build() -> tuple[FloatArray, FloatArray]:
         omega2, modes = linalg.eigh(np.asarray(model.stiffness, float), np.diag(np.asarray(model.masses, float)))
         if omega2[0] <= 0:
             msg = "bridge model: the stiffness matrix is not positive definite; the structure is a mechanism"
             raise ModelError(msg)
-        cache["modes"] = (np.sqrt(omega2), modes)
-    return cache["modes"]  # type: ignore[return-value]
+        return np.sqrt(omega2), modes
+
+    return _cached(model, ("modes",), build)  # type: ignore[return-value]
 
 
 @dataclass(frozen=True, eq=False)
@@ -154,11 +172,13 @@ def crossing_operators(
     Positions depend on N and the vehicle's geometry only, not on its speed,
     weight or springs, so a parametric sweep evaluates them once.
     """
-    cache = _model_cache(model)
     key = ("operators", n_cross, n_total, tuple(np.asarray(offsets, float)), tuple(np.asarray(tracks, int)))
-    hit = cache.get(key)
-    if hit is not None:
-        return hit  # type: ignore[return-value]
+    return _cached(model, key, lambda: _build_operators(model, offsets, tracks, n_cross, n_total))  # type: ignore[return-value]
+
+
+def _build_operators(
+    model: BridgeModel, offsets: FloatArray, tracks: np.ndarray, n_cross: int, n_total: int
+) -> CrossingOperators:
     length = float(model.length)
     front = np.arange(n_total + 1) * (length / n_cross)
     positions = front[:, None] - np.asarray(offsets, float)[None, :]
@@ -173,20 +193,12 @@ def crossing_operators(
     )
     for arr in (ops.positions, ops.q_all, ops.h_all, ops.amat, ops.bmat, ops.emat):
         arr.flags.writeable = False
-    stale = [k for k in cache if isinstance(k, tuple) and k[0] == "operators"]
-    if len(stale) >= 16:  # keep memory bounded across very different studies
-        for k in stale[:8]:
-            del cache[k]
-    cache[key] = ops
     return ops
 
 
 def _largest_flexibility(model: BridgeModel) -> float:
     """max |K⁻¹|: the deflection scale of a unit load, for the divergence check (cached)."""
-    cache = _model_cache(model)
-    if "flexibility" not in cache:
-        cache["flexibility"] = float(np.abs(np.linalg.inv(np.asarray(model.stiffness, float))).max())
-    return cache["flexibility"]  # type: ignore[return-value]
+    return _cached(model, ("flexibility",), lambda: float(np.abs(np.linalg.inv(np.asarray(model.stiffness, float))).max()))  # type: ignore[return-value]
 
 
 def _static_envelope(model: BridgeModel, vehicle: VehicleSystem, travel: float) -> tuple[FloatArray, FloatArray] | None:
@@ -195,10 +207,15 @@ def _static_envelope(model: BridgeModel, vehicle: VehicleSystem, travel: float) 
     breaks = getattr(model, "static_breakpoints", None)
     if breaks is None:
         return None
-    fronts = (np.asarray(breaks(), float)[:, None] + vehicle.offsets[None, :]).ravel()
-    fronts = np.unique(fronts[(fronts >= 0) & (fronts <= travel + 1e-9)])
-    positions = fronts[:, None] - vehicle.offsets[None, :]
-    *_, emat = model.operators(positions, vehicle.tracks)
+    # the influence at those positions depends on the vehicle's geometry only: once per batch
+    def build() -> FloatArray:
+        fronts = (np.asarray(breaks(), float)[:, None] + vehicle.offsets[None, :]).ravel()
+        fronts = np.unique(fronts[(fronts >= 0) & (fronts <= travel + 1e-9)])
+        positions = fronts[:, None] - vehicle.offsets[None, :]
+        return model.operators(positions, vehicle.tracks)[-1]
+
+    key = ("envelope", round(travel, 9), tuple(vehicle.offsets.tolist()), tuple(vehicle.tracks.tolist()))
+    emat = _cached(model, key, build)
     static = np.einsum("skc,c->sk", emat, vehicle.static_loads)
     return static.max(axis=0), static.min(axis=0)
 

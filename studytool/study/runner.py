@@ -231,15 +231,15 @@ def _parallel_results(chunks: _LazyChunks, settings: dict[str, object], options:
 class _LazyChunks:
     """The chunks of cases still to run, each built as a list of records only when it is dispatched."""
 
-    def __init__(self, cases: pd.DataFrame, rows: list[int], size: int) -> None:
-        self.cases, self.rows, self.size = cases, rows, size
+    def __init__(self, cases: pd.DataFrame, rows: list[int], size: int, bridge: str) -> None:
+        self.cases, self.rows, self.size, self.bridge = cases, rows, size, bridge
 
     def __len__(self) -> int:
         return math.ceil(len(self.rows) / self.size)
 
     def __getitem__(self, i: int) -> list[dict[str, object]]:
         part = self.cases.iloc[self.rows[i * self.size : (i + 1) * self.size]]
-        return _records(part)
+        return _records(part, self.bridge)
 
     def __iter__(self):  # type: ignore[no-untyped-def]
         return (self[i] for i in range(len(self)))
@@ -254,13 +254,12 @@ def _history_ids(spec: StudySpec, cases: pd.DataFrame) -> set[str]:
     return set()
 
 
-def _records(cases: pd.DataFrame) -> list[dict[str, object]]:
-    bridge = "truss" if "cars" in cases.columns else "beam"
+def _records(cases: pd.DataFrame, bridge: str) -> list[dict[str, object]]:
     cols = ["case_id", "case", *case_columns(bridge)]
     return [{"bridge": bridge, **dict(zip(cols, row, strict=True))} for row in cases[cols].itertuples(index=False, name=None)]
 
 
-def write_tables(store: ResultStore, cases: pd.DataFrame) -> pd.DataFrame:
+def write_tables(store: ResultStore, cases: pd.DataFrame, bridge: str) -> pd.DataFrame:
     """`cases.csv` and `cases.parquet`: the plan's cases in order, inputs then results.
 
     The result columns are filled in place, in plan order, straight from the chunk
@@ -269,7 +268,7 @@ def write_tables(store: ResultStore, cases: pd.DataFrame) -> pd.DataFrame:
     n = len(cases)
     position = {cid: i for i, cid in enumerate(cases.case_id)}
     text_cols = ("status", "error")
-    cols = result_columns("truss" if "cars" in cases.columns else "beam")
+    cols = result_columns(bridge)
     data: dict[str, np.ndarray] = {c: (np.full(n, "", dtype=object) if c in text_cols else np.full(n, np.nan)) for c in cols}
     data["status"][:] = "pending"
     for row in store.read_rows():
@@ -324,7 +323,7 @@ def run_study(spec: StudySpec, cases: pd.DataFrame, out_dir: str | Path, options
         todo_ids = set(cases.case_id.iloc[todo_rows])
         reused = len(wanted) - len(todo_rows)
         size = options.chunk_size or max(1, min(200, math.ceil(len(todo_rows) / (4 * jobs)) if todo_rows else 1))
-        chunks = _LazyChunks(cases, todo_rows, size)
+        chunks = _LazyChunks(cases, todo_rows, size, spec.bridge)
         settings = {
             "maxima_sampling": spec.maxima_sampling,
             "free_vibration": spec.free_vibration,
@@ -364,7 +363,7 @@ def run_study(spec: StudySpec, cases: pd.DataFrame, out_dir: str | Path, options
                 client.close()
             if cluster is not None:
                 cluster.close()
-        table = write_tables(store, cases)
+        table = write_tables(store, cases, spec.bridge)
         n_failed = int((table.status == "failed").sum())
         summary = RunSummary(len(wanted), done, reused, n_failed, time.perf_counter() - t0, str(store.root))
         store.write_json("manifest.json", {
