@@ -23,12 +23,11 @@ import pandas as pd
 from studytool import __version__
 from studytool.errors import ReportError
 from studytool.report import design, figures
-from studytool.study.params import BY_NAME, EFFECT_FAMILIES as FAMILIES, EFFECT_NAMES, case_columns
+from studytool.study.params import BY_NAME, FT, KIP, EFFECT_FAMILIES as FAMILIES, EFFECT_NAMES, case_columns
 from studytool.study.store import ResultStore, atomic_write_text
 
 REPORT_CASE_ROWS = 200  # per-case tables longer than this stay in results.xlsx and cases.csv
 HISTORY_FIGURE_EFFECTS = ("Dc", "Mc", "M2", "R2")
-FT = 0.3048
 
 
 @dataclass
@@ -305,13 +304,20 @@ def _model_section(study: dict[str, object]) -> dict[str, object]:
     full = np.vstack([shapes, np.zeros((len(beam.support_positions), shapes.shape[1]))])[order]
     svg = figures.modes(x_nodes[order], full, periods, list(beam.support_positions), model.length, model.dof_positions)
     ref = study.get("reference") or {}
+    ref = ref if isinstance(ref, dict) else {}
+    physical = {}
+    if ref.get("span_m"):
+        physical["span"] = f"{ref['span_m'] / FT:.1f} ft ({ref['span_m']:.2f} m)"
+    if ref.get("weight_n"):
+        physical["weight"] = f"{ref['weight_n'] / KIP:.0f} kips ({ref['weight_n'] / 1000:.0f} kN)"
     return {
+        "physical": physical,
         "spans": f"{a:g} L – L – {a:g} L",
         "panels": f"{n} – {m} – {n}",
         "masses": len(model.masses),
         "periods": [{"mode": i + 1, "t": float(periods[i]), "ratio": float(periods[i] / periods[0])} for i in range(min(4, periods.size))],
         "figure": svg,
-        "reference": ref if isinstance(ref, dict) else {},
+        "reference": ref,
         "a": a,
     }
 

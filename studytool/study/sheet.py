@@ -31,6 +31,8 @@ from studytool.study.params import (
     EFFECT_NAMES,
     TRUSS_CODE_CHOICES,
     SHEETS,
+    DIMENSIONLESS_UNITS,
+    UNITS,
     ConversionError,
     Param,
     params_of,
@@ -324,12 +326,12 @@ class _Reader:
         out = []
         for x in values:
             try:
-                d = to_dimensionless(float(x), unit, self.ref) if unit in _UNIT_SET else float(x)  # type: ignore[arg-type]
+                d = to_dimensionless(float(x), unit, self.ref) if unit in UNITS else float(x)  # type: ignore[arg-type]
             except ConversionError as exc:
                 self.problems.add(where, f"{_fmt(raw)} {unit}", f"{exc}", raw=True)
                 return None
             if not in_range(p, d):
-                shown = f"{_fmt(raw)} {unit} ({p.symbol} = {d:.4g})" if unit not in ("–", *_DIMLESS) else _fmt(raw)
+                shown = f"{_fmt(raw)} {unit} ({p.symbol} = {d:.4g})" if unit in UNITS and unit not in DIMENSIONLESS_UNITS else _fmt(raw)
                 self.problems.add(where, shown, _expected_number(p), raw=True)
                 return None
             out.append(int(d) if p.kind == "int" else d)
@@ -337,8 +339,6 @@ class _Reader:
         return _canonical(p, result)
 
 
-_UNIT_SET = {"α", "mph", "km/h", "ft/s", "m/s", "W/W_b", "kips", "kN", "f/f_b", "Hz", "ℓ/L", "ft", "m", "lb/in", "kN/m"}
-_DIMLESS = ("α", "W/W_b", "f/f_b", "ℓ/L")
 
 
 def _bridge_kind(reader: _Reader, sheets: dict[str, _Sheet]) -> str:
@@ -416,8 +416,7 @@ def _parameter_sheets(reader: _Reader, sheets: dict[str, _Sheet]) -> None:
         if expected is not None or not in_range(p, float(x)):  # type: ignore[arg-type]
             reader.problems.add(cell, value, _expected_number(p))
             continue
-        factor = {"ft": 0.3048, "m": 1.0, "kips": 4448.2216152605, "kN": 1000.0, "Hz": 1.0}[unit]
-        refs[name] = float(x) * factor  # type: ignore[arg-type]
+        refs[name] = float(x) * UNITS[unit][1]  # type: ignore[arg-type]  # to m, N, Hz
     reader.ref = Reference(refs.get("center_span"), refs.get("center_span_weight"), refs.get("fundamental_frequency"))
     if reader.bridge == "truss":
         reader.ref = truss_reference()
