@@ -122,8 +122,10 @@ MPH_IN_S = 5280 * 12 / 3600  # in/s per mph
 
 
 def seed_truss_run(cars: int = 1, speed_mph: float = 60.0, damping_ratio: float = 0.0, time_step: float = 2.5e-4,
-                   newmark_beta: float = 0.25, car=None):  # type: ignore[no-untyped-def]  # fmt: skip
-    """One crossing of the seed's truss by ``cars`` coupled cars at ``speed_mph`` (L0 to L6)."""
+                   newmark_beta: float = 0.25, car=None, *, speed: float | None = None, steps: int | None = None,
+                   damping_model: str = "mass", sampling: int = 1, free_vibration: float = 0.0):  # type: ignore[no-untyped-def]  # fmt: skip
+    """One crossing of the seed's truss by ``cars`` coupled cars (L0 to L6) at ``speed_mph``
+    (or ``speed`` in in/s), with Δt = ``time_step`` (or ``steps`` over the bridge)."""
     import math
 
     from studytool.solver.simulate import Settings, simulate_crossing
@@ -132,7 +134,8 @@ def seed_truss_run(cars: int = 1, speed_mph: float = 60.0, damping_ratio: float 
     deck = seed_truss_deck().model()
     unit = car or seed_rail_car()
     vehicle = train([unit] * cars, SEED_TRAIN_GAP_IN, GRAVITY_IN_S2)
-    speed = speed_mph * MPH_IN_S
-    steps = math.ceil(deck.length / (speed * time_step))
-    return simulate_crossing(deck, vehicle, speed, Settings(steps=steps, newmark_beta=newmark_beta,
-                                                            damping_ratio=damping_ratio))  # fmt: skip
+    speed = speed_mph * MPH_IN_S if speed is None else speed
+    steps = steps or math.ceil(deck.length / (speed * time_step))
+    settings = Settings(steps=steps, newmark_beta=newmark_beta, damping_ratio=damping_ratio, damping_model=damping_model,
+                        sampling=sampling, free_vibration=free_vibration)  # fmt: skip
+    return simulate_crossing(deck, vehicle, speed, settings)

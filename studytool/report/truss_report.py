@@ -12,7 +12,9 @@ KIP = 1000.0
 
 
 def _mph(alpha: float, span_in: float, f_b: float) -> float:
-    return alpha * 2 * span_in * f_b / (5280 * 12 / 3600)
+    from studytool.examples import MPH_IN_S
+
+    return alpha * 2 * span_in * f_b / MPH_IN_S
 
 
 def truss_context(data, out_dir, base_ctx):  # type: ignore[no-untyped-def]

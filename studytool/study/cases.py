@@ -84,24 +84,22 @@ def run_truss_case(case: Mapping[str, object], maxima_sampling: str = "every ste
     from dataclasses import replace
 
     from studytool import examples
-    from studytool.solver.simulate import Settings, simulate_crossing
-    from studytool.vehicles.rail import train
 
     deck = examples.seed_truss_deck().model()
-    f_b = float(deck.truss_frequencies()[0])
-    speed = float(case["speed_parameter"]) * 2 * deck.length * f_b  # type: ignore[arg-type]
+    speed = float(case["speed_parameter"]) * 2 * deck.length * float(deck.truss_frequencies()[0])  # type: ignore[arg-type]
     base = examples.seed_rail_car()
     ratio = float(case["sprung_mass_ratio"])  # type: ignore[arg-type]
     car = replace(base, spring_stiffness=float(case["spring_stiffness"]), body_mass=ratio * base.body_mass,  # type: ignore[arg-type]
                   truck_frame_mass=ratio * base.truck_frame_mass)  # fmt: skip
-    vehicle = train([car] * int(case["cars"]), examples.SEED_TRAIN_GAP_IN, examples.GRAVITY_IN_S2)  # type: ignore[call-overload]
     steps = int(case["steps"])  # type: ignore[call-overload]
-    settings = Settings(
-        steps=steps,
-        newmark_beta=float(case["newmark_beta"]),  # type: ignore[arg-type]
+    return examples.seed_truss_run(
+        int(case["cars"]),  # type: ignore[call-overload]
         damping_ratio=float(case["damping_ratio"]),  # type: ignore[arg-type]
+        newmark_beta=float(case["newmark_beta"]),  # type: ignore[arg-type]
+        car=car,
+        speed=speed,
+        steps=steps,
         damping_model=str(case["damping_model"]),
         sampling=max(1, steps // 100) if maxima_sampling == "every N/100 steps" else 1,
         free_vibration=free_vibration,
     )
-    return simulate_crossing(deck, vehicle, speed, settings)
