@@ -24,7 +24,7 @@ from studytool.bridges.base import BridgeModel
 from studytool.bridges.beam import BeamModel, ContinuousBeam
 from studytool.errors import ModelError
 from studytool.solver.results import CrossingResult
-from studytool.solver.simulate import Profile, Settings, modal_analysis, simulate_crossing
+from studytool.solver.simulate import Profile, Settings, cached_per_model, modal_analysis, simulate_crossing
 from studytool.vehicles.base import VehicleSystem, convoy
 from studytool.vehicles.highway import AxleStart, HighwayVehicle, static_axle_loads
 from studytool.vehicles.suspension import Suspension
@@ -155,7 +155,11 @@ def _built(bridge: ContinuousBeam | BridgeModel) -> BridgeModel:
 
 
 def reference_values(model: BridgeModel, gravity: float) -> tuple[float, float, float]:
-    """L (reference span), W_b = ρ g L and T_b of a bridge model."""
+    """L (reference span), W_b = ρ g L and T_b of a bridge model (cached per model and g)."""
+    return cached_per_model(model, ("reference", gravity), lambda: _reference_values(model, gravity))  # type: ignore[return-value]
+
+
+def _reference_values(model: BridgeModel, gravity: float) -> tuple[float, float, float]:
     if isinstance(model, BeamModel):
         spans = model.beam.span_lengths
         i = max(range(len(spans)), key=lambda j: spans[j])
@@ -167,7 +171,7 @@ def reference_values(model: BridgeModel, gravity: float) -> tuple[float, float, 
         span = float(getattr(model, "reference_span", model.length))
         weight = float(getattr(model, "reference_mass", sum(model.masses))) * gravity
     omega, _ = modal_analysis(model)
-    return span, weight, 2 * math.pi / float(omega[0])
+    return float(span), weight, 2 * math.pi / float(omega[0])
 
 
 def simulate(

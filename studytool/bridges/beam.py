@@ -26,6 +26,7 @@ from studytool.bridges.base import Effect, FloatArray, OperatorViews
 from studytool.errors import ModelError
 
 _MERGE_TOL = 1e-9  # relative: mesh points closer than this (× length) are one node
+_KIND_CODES = {"deflection": 0, "moment": 1, "shear": 2, "reaction": 3}
 
 
 def _as_tuple(value: float | tuple[float, ...] | list[float], count: int, name: str) -> tuple[float, ...]:
@@ -163,7 +164,11 @@ class ContinuousBeam:
 
     def model(self) -> BeamModel:
         """The numeric lumped-mass model (built once per distinct beam and reused)."""
-        return _build_model(self)
+        built = self.__dict__.get("_model")
+        if built is None:  # kept on the instance too: hashing the beam for the shared cache costs more than a run
+            built = _build_model(self)
+            object.__setattr__(self, "_model", built)
+        return built
 
 
 @lru_cache(maxsize=64)
@@ -214,7 +219,7 @@ class BeamModel(OperatorViews):
                     panel_m.append(m)
         supports = np.array(beam.support_positions)
         px = np.array(panel_x)
-        is_support = np.array([np.any(np.abs(supports - x) <= tol) for x in px])
+        is_support = np.abs(px[:, None] - supports[None, :]).min(axis=1) <= tol
         self.dof_positions: FloatArray = px[~is_support]
         self.masses: FloatArray = np.array(panel_m)[~is_support]
 
@@ -231,65 +236,76 @@ class BeamModel(OperatorViews):
         span_of_elem = np.clip(np.searchsorted(edges, mids) - 1, 0, nspan - 1)
         self._elem_ei = np.array(ei)[span_of_elem]
 
+        # Element stiffness matrices (w_a, θ_a, w_b, θ_b), assembled in two passes (even and odd
+        # elements) so that no two elements of one pass share a node.
+        h = self._elem_len
+        one, hh = np.ones_like(h), h * h
+        ke = (self._elem_ei / h**3)[:, None, None] * np.stack([
+            np.stack([12 * one, 6 * h, -12 * one, 6 * h], axis=-1),
+            np.stack([6 * h, 4 * hh, -6 * h, 2 * hh], axis=-1),
+            np.stack([-12 * one, -6 * h, 12 * one, -6 * h], axis=-1),
+            np.stack([6 * h, 2 * hh, -6 * h, 4 * hh], axis=-1),
+        ], axis=1)  # fmt: skip
+        idx = 2 * np.arange(h.size)[:, None] + np.arange(4)[None, :]
         k_all = np.zeros((2 * nn, 2 * nn))
-        for e, (h, eie) in enumerate(zip(self._elem_len, self._elem_ei, strict=True)):
-            ke = (eie / h**3) * np.array(
-                [
-                    [12, 6 * h, -12, 6 * h],
-                    [6 * h, 4 * h * h, -6 * h, 2 * h * h],
-                    [-12, -6 * h, 12, -6 * h],
-                    [6 * h, 2 * h * h, -6 * h, 4 * h * h],
-                ]
-            )
-            idx = np.arange(2 * e, 2 * e + 4)
-            k_all[np.ix_(idx, idx)] += ke
+        for part in (slice(0, None, 2), slice(1, None, 2)):
+            k_all[idx[part][:, :, None], idx[part][:, None, :]] += ke[part]
         self._k_all = k_all
-        self._support_nodes = np.array([int(np.argmin(np.abs(self.mesh_x - s))) for s in supports])
-        fixed = 2 * self._support_nodes
-        free = np.setdiff1d(np.arange(2 * nn), fixed)
+        self._support_nodes = _nearest(self.mesh_x, supports)
+        free_mask = np.ones(2 * nn, dtype=bool)
+        free_mask[2 * self._support_nodes] = False
+        free = np.flatnonzero(free_mask)
         self._free = free
-        k_ff = k_all[np.ix_(free, free)]
         try:
-            self._kinv = linalg.inv(k_ff)
-        except linalg.LinAlgError as exc:  # pragma: no cover - guarded by the support check above
+            self._kinv = np.linalg.inv(k_all[np.ix_(free, free)])
+        except np.linalg.LinAlgError as exc:  # pragma: no cover - guarded by the support check above
             msg = "the beam is geometrically unstable; add a support"
             raise ModelError(msg) from exc
         # Embed the inverse in all DOFs (zero rows/cols at the fixed ones).
         kinv_all = np.zeros((2 * nn, 2 * nn))
         kinv_all[np.ix_(free, free)] = self._kinv
         self._kinv_all = kinv_all
-        self._dof_nodes = np.array([int(np.argmin(np.abs(self.mesh_x - x))) for x in self.dof_positions])
+        self._dof_nodes = _nearest(self.mesh_x, self.dof_positions)
         w_dofs = 2 * self._dof_nodes
         self.flexibility: FloatArray = kinv_all[np.ix_(w_dofs, w_dofs)]
-        self.stiffness: FloatArray = linalg.inv(self.flexibility)
+        self.stiffness: FloatArray = np.linalg.inv(self.flexibility)
         self.stiffness = 0.5 * (self.stiffness + self.stiffness.T)
 
         # Each effect as a functional c·D (D: all mesh DOFs) plus a local term.
-        self._effect_rows = np.zeros((len(self.effects), 2 * nn))
-        self._effect_elem = np.full(len(self.effects), -1)
-        self._effect_xi = np.zeros(len(self.effects))
-        self._reaction_dof = np.full(len(self.effects), -1)
-        for k, eff in enumerate(self.effects):
-            if eff.kind == "reaction":
-                node = int(np.argmin(np.abs(self.mesh_x - eff.position)))
-                if not np.any(self._support_nodes == node) or abs(self.mesh_x[node] - eff.position) > tol:
-                    msg = f"section {eff.name}: found a reaction at x = {eff.position:g}; expected a support position"
-                    raise ModelError(msg)
-                self._effect_rows[k] = -k_all[2 * node]
-                self._reaction_dof[k] = 2 * node
-                continue
-            e, xi = self._locate(np.array([eff.position]))
-            e0, xi0 = int(e[0]), float(xi[0])
-            h = self._elem_len[e0]
-            self._effect_elem[k] = e0
-            self._effect_xi[k] = xi0
-            if eff.kind == "deflection":
-                vals = _hermite(np.array([xi0]), h)[0]
-            elif eff.kind == "moment":
-                vals = -self._elem_ei[e0] * _hermite_dd(np.array([xi0]), h)[0]
-            else:  # shear V = dM/dx = -EI w'''
-                vals = -self._elem_ei[e0] * _hermite_ddd(h)
-            self._effect_rows[k, 2 * e0 : 2 * e0 + 4] = vals
+        k_eff = len(self.effects)
+        self._effect_rows = np.zeros((k_eff, 2 * nn))
+        self._effect_elem = np.full(k_eff, -1)
+        self._effect_xi = np.zeros(k_eff)
+        self._reaction_dof = np.full(k_eff, -1)
+        self._effect_kind = np.array([_KIND_CODES[eff.kind] for eff in self.effects], dtype=int)
+        positions = np.array([eff.position for eff in self.effects], dtype=float)
+        reaction = self._effect_kind == _KIND_CODES["reaction"]
+        if reaction.any():
+            at = positions[reaction]
+            nodes = _nearest(self.mesh_x, at)
+            ok = np.isin(nodes, self._support_nodes) & (np.abs(self.mesh_x[nodes] - at) <= tol)
+            if not ok.all():
+                bad = [eff for eff in self.effects if eff.kind == "reaction"][int(np.flatnonzero(~ok)[0])]
+                msg = f"section {bad.name}: found a reaction at x = {bad.position:g}; expected a support position"
+                raise ModelError(msg)
+            self._effect_rows[reaction] = -k_all[2 * nodes]
+            self._reaction_dof[reaction] = 2 * nodes
+        sec = np.flatnonzero(~reaction)
+        if sec.size:
+            e, xi = self._locate(positions[sec])
+            he, eie, kind = self._elem_len[e], self._elem_ei[e], self._effect_kind[sec]
+            vals = np.where(
+                (kind == _KIND_CODES["deflection"])[:, None],
+                _hermite(xi, he),
+                np.where(
+                    (kind == _KIND_CODES["moment"])[:, None],
+                    -eie[:, None] * _hermite_dd(xi, he),
+                    -eie[:, None] * _hermite_ddd(he),  # shear V = dM/dx = −EI w‴
+                ),
+            )
+            self._effect_elem[sec] = e
+            self._effect_xi[sec] = xi
+            self._effect_rows[sec[:, None], 2 * e[:, None] + np.arange(4)[None, :]] = vals
         self._node_influence = self.static_influence(self.dof_positions)  # (n, k)
         self._amat = self._node_influence.T @ self.stiffness
 
@@ -364,22 +380,20 @@ class BeamModel(OperatorViews):
 
     def _influence(self, f: FloatArray, d: FloatArray, e: np.ndarray, xi: FloatArray, on: np.ndarray) -> FloatArray:
         out = d @ self._effect_rows.T
-        for k, eff in enumerate(self.effects):
-            if eff.kind == "reaction":
-                out[:, k] += f[:, self._reaction_dof[k]]
-                continue
-            ek = self._effect_elem[k]
-            same = (e == ek) & on
-            if not np.any(same):
-                continue
-            h, eie, xp = self._elem_len[ek], self._elem_ei[ek], self._effect_xi[k]
-            if eff.kind == "deflection":
-                loc = _fixed_fixed_deflection(np.full(xi.size, xp), xi, h, eie)
-            elif eff.kind == "moment":
-                loc = _fixed_fixed_moment(xp, xi, h)
-            else:
-                loc = _fixed_fixed_shear(xp, xi, h)
-            out[:, k] += np.where(same, loc, 0.0)
+        reaction = self._reaction_dof >= 0
+        if reaction.any():
+            out[:, reaction] += f[:, self._reaction_dof[reaction]]
+        # a load in the element of a section adds the fixed-fixed element's local solution
+        rows, cols = np.nonzero((e[:, None] == self._effect_elem[None, :]) & on[:, None])
+        if rows.size:
+            elem, kind = self._effect_elem[cols], self._effect_kind[cols]
+            xp, xa, h = self._effect_xi[cols], xi[rows], self._elem_len[elem]
+            loc = np.where(
+                kind == _KIND_CODES["deflection"],
+                _fixed_fixed_deflection(xp, xa, h, self._elem_ei[elem]),
+                np.where(kind == _KIND_CODES["moment"], _fixed_fixed_moment(xp, xa, h), _fixed_fixed_shear(xp, xa, h)),
+            )
+            out[rows, cols] += loc
         return out
 
     # ----------------------------------------------------------------- dynamics
@@ -403,9 +417,15 @@ def _hermite_dd(xi: FloatArray, h: float) -> FloatArray:
     return np.stack([(-6 + 12 * xi) / h**2, (-4 + 6 * xi) / h, (6 - 12 * xi) / h**2, (-2 + 6 * xi) / h], axis=-1)
 
 
-def _hermite_ddd(h: float) -> FloatArray:
-    """Third x-derivatives of the Hermite shape functions (constant in the element)."""
-    return np.array([12 / h**3, 6 / h**2, -12 / h**3, 6 / h**2])
+def _hermite_ddd(h: FloatArray | float) -> FloatArray:
+    """Third x-derivatives of the Hermite shape functions (constant in the element), (..., 4)."""
+    h = np.asarray(h, dtype=float)
+    return np.stack([12 / h**3, 6 / h**2, -12 / h**3, 6 / h**2], axis=-1)
+
+
+def _nearest(grid: FloatArray, x: FloatArray) -> np.ndarray:
+    """Index of the grid point nearest to each x."""
+    return np.argmin(np.abs(np.asarray(grid)[None, :] - np.asarray(x, dtype=float)[:, None]), axis=1)
 
 
 def _fixed_fixed_deflection(xp: FloatArray, xa: FloatArray, h: FloatArray, ei: FloatArray) -> FloatArray:

@@ -1,9 +1,10 @@
 """The coupled Newmark step (seed Art. 9; Eq. 1, 4, 5, 16-18): arrays in, arrays out.
 
 Bridge ``M ÿ + C ẏ + K y = Qᵀ P`` and vehicle ``M_v q̈ + C_v q̇ + K_v q = −Lᵀ S``
-are integrated together by Newmark's method (β, γ = 1/2). The bridge's
-effective matrix is constant and inverted once; each step then reduces to a
-small dense system for the contact spring forces ``S`` (one per axle or
+are integrated together by Newmark's method (β, γ = 1/2). The bridge is
+integrated in its mass-normalised modes (all of them: the same solution as in
+nodal coordinates), where its effective matrix is diagonal and constant; each
+step then reduces to a small dense system for the contact spring forces ``S`` (one per axle or
 wheel), solved directly — the seed's fixed-point iteration converges to the
 same solution. The friction state of each axle is found by an active-set pass
 over the contact laws (return mapping of the slider, or the seed's four-case
@@ -151,17 +152,15 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
     dt,
     beta,
     gamma,
-    m_b,
-    c_b,
-    k_b,
-    keff_inv,
+    omega2,
+    modal_c,
+    qm_all,
+    h_all,
     m_v,
     c_v,
     k_v,
     kveff_inv,
     l_map,
-    q_all,
-    h_all,
     d_all,
     m_u,
     p_st,
@@ -171,8 +170,6 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
     c_tire,
     c_susp,
     law,
-    y0,
-    v0,
     q0,
     qd0,
     s0,
@@ -181,15 +178,19 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
     ul0,
     divergence_limit,
 ):
-    """Integrate over the positions of ``q_all`` (steps+1, nc, n).
+    """Integrate over the positions of ``qm_all`` (steps+1, nc, n), the bridge at rest at entry.
 
-    Returns y, v, a (steps+1, n); q (steps+1, nq); P, S, u (steps+1, nc);
+    The bridge is integrated in its mass-normalised modes (all of them, so the
+    result is the nodal Newmark solution exactly): ``η̈ + diag(c) η̇ + diag(ω²) η
+    = (QΦ)ᵀ P`` with ``y = Φ η``, which makes its effective matrix diagonal.
+    Returns η, η̇, η̈ (steps+1, n); q (steps+1, nq); P, S, u (steps+1, nc);
     mode (steps+1, nc) (0 stick or tire only, ±1 slipping); status and the
-    step where it stopped. Written with explicit loops and no allocation per
-    step: the per-step work is O(n²·c) for the bridge and O(c³) for the contacts.
+    step where it stopped (``divergence_limit`` bounds ‖η‖₂). Explicit loops,
+    no allocation per step: the per-step work is O(n·c²) for the bridge and
+    O(c³) for the contacts.
     """
-    n_steps = q_all.shape[0] - 1
-    nb = m_b.size
+    n_steps = qm_all.shape[0] - 1
+    nb = omega2.size
     nq = m_v.shape[0]
     nc = p_st.size
     dt2 = dt * dt
@@ -198,9 +199,9 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
     c_pred = 0.5 - beta
     g_dt = (1.0 - gamma) * dt
 
-    y = np.zeros((n_steps + 1, nb))
-    v = np.zeros((n_steps + 1, nb))
-    a = np.zeros((n_steps + 1, nb))
+    eta = np.zeros((n_steps + 1, nb))
+    etad = np.zeros((n_steps + 1, nb))
+    etadd = np.zeros((n_steps + 1, nb))
     q = np.zeros((n_steps + 1, nq))
     qd = np.zeros((n_steps + 1, nq))
     qa = np.zeros((n_steps + 1, nq))
@@ -211,10 +212,9 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
 
     # Which optional terms are present (skip their work when absent).
     bridge_damped = False
-    for i in range(nb):
-        for j in range(nb):
-            if c_b[i, j] != 0.0:
-                bridge_damped = True
+    for j in range(nb):
+        if modal_c[j] != 0.0:
+            bridge_damped = True
     vehicle_damped = False
     for i in range(nq):
         for j in range(nq):
@@ -228,9 +228,12 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
         if np.isfinite(flim[i]) and np.isfinite(ks[i]) and flim[i] != 0.0:
             has_friction = True
 
-    # State at entry.
-    y[0] = y0
-    v[0] = v0
+    # The modal effective stiffness 1/(ω² + 1/(βΔt²) + γ c/(βΔt)), constant.
+    dinv = np.empty(nb)
+    for j in range(nb):
+        dinv[j] = 1.0 / (omega2[j] + ib + ig * modal_c[j])
+
+    # State at entry: the bridge at rest, η̈(0) = (QΦ)ᵀ P(0).
     q[0] = q0
     qd[0] = qd0
     for i in range(nc):
@@ -240,22 +243,17 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
     uu = uu0.copy()
     ul = ul0.copy()
     for i in range(nc):
-        acc = 0.0
+        acc = d_all[0, i]
         for j in range(nq):
             acc += l_map[i, j] * q0[j]
-        acc += d_all[0, i]
-        for j in range(nb):
-            acc -= q_all[0, i, j] * y0[j]
         for j in range(nc):
             acc -= h_all[0, i, j] * p_hist[0, j]
         u_hist[0, i] = acc
     for j in range(nb):
         acc = 0.0
         for i in range(nc):
-            acc += q_all[0, i, j] * p_hist[0, i]
-        for k in range(nb):
-            acc -= k_b[j, k] * y0[k] + c_b[j, k] * v0[k]
-        a[0, j] = acc / m_b[j]
+            acc += qm_all[0, i, j] * p_hist[0, i]
+        etadd[0, j] = acc
     rhs_v = -(l_map.T @ s0) - k_v @ q0 - c_v @ qd0
     qa[0] = np.linalg.solve(m_v, rhs_v)
     mode = np.zeros(nc, dtype=np.int64)
@@ -270,12 +268,12 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
     gv = kveff_inv @ l_map.T  # (nq, nc), constant
     psi = l_map @ gv  # (nc, nc), constant
     max_passes = 2 * nc + 4
+    limit2 = divergence_limit * divergence_limit
 
     # Work arrays, reused every step.
-    yhat = np.empty(nb)
-    vhat = np.empty(nb)
-    rb = np.empty(nb)
-    y_r = np.empty(nb)
+    ehat = np.empty(nb)
+    edhat = np.empty(nb)
+    e_r = np.empty(nb)
     g = np.empty((nb, nc))
     phi = np.empty((nc, nc))
     qhat = np.empty(nq)
@@ -302,27 +300,23 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
             amat_inv[i, i] = 1.0
 
     for s in range(n_steps):
-        # Newmark predictors and the bridge's free response y_r = Keff⁻¹ r.
-        _predict(y[s], v[s], a[s], dt, c_pred, g_dt, yhat, vhat)
+        qm = qm_all[s + 1]
+        # Newmark predictors and the bridge's free response η_r = D⁻¹ r (D diagonal).
+        _predict(eta[s], etad[s], etadd[s], dt, c_pred, g_dt, ehat, edhat)
         for j in range(nb):
-            acc = m_b[j] * yhat[j] * ib
+            r = ehat[j] * ib
             if bridge_damped:
-                for k in range(nb):
-                    acc += c_b[j, k] * (ig * yhat[k] - vhat[k])
-            rb[j] = acc
-        _matvec(keff_inv, rb, y_r)
-        # G = Keff⁻¹ Qᵀ and Φ = Q G + H
-        for j in range(nb):
-            for i in range(nc):
-                acc = 0.0
-                for k in range(nb):
-                    acc += keff_inv[j, k] * q_all[s + 1, i, k]
-                g[j, i] = acc
+                r += modal_c[j] * (ig * ehat[j] - edhat[j])
+            e_r[j] = r * dinv[j]
+        # G = D⁻¹ (QΦ)ᵀ and Φ_c = (QΦ) G + H
+        for i in range(nc):
+            for j in range(nb):
+                g[j, i] = dinv[j] * qm[i, j]
         for i in range(nc):
             for l in range(nc):
                 acc = h_all[s + 1, i, l]
                 for k in range(nb):
-                    acc += q_all[s + 1, i, k] * g[k, l]
+                    acc += qm[i, k] * g[k, l]
                 phi[i, l] = acc
         _predict(q[s], qd[s], qa[s], dt, c_pred, g_dt, qhat, qdhat)
         for j in range(nq):
@@ -335,7 +329,7 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
         _matvec(kveff_inv, rv, q_r)
 
         # Contact forces P = A⁻¹ (b + S); shortening u = w − Z S. With unsprung masses,
-        # P = P_st + S − m_u ÿ_P (seed Eq. 6), ÿ_P = Q ÿ = (Q y − Q ŷ)/(βΔt²), y = y_r + G P.
+        # P = P_st + S − m_u ÿ_P (seed Eq. 6), ÿ_P = QΦ η̈ = QΦ (η − η̂)/(βΔt²), η = η_r + G P.
         for i in range(nc):
             bvec[i] = p_st[i]
         if has_unsprung:
@@ -344,7 +338,7 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
                     lhs[i, l] = (1.0 if i == l else 0.0) + m_u[i] * ib * (phi[i, l] - h_all[s + 1, i, l])
                 acc = 0.0
                 for k in range(nb):
-                    acc += q_all[s + 1, i, k] * (y_r[k] - yhat[k])
+                    acc += qm[i, k] * (e_r[k] - ehat[k])
                 bvec[i] -= m_u[i] * ib * acc
             _inverse_in_place(lhs, amat_inv, perm, work_c, unit_c, nc)
         for i in range(nc):
@@ -357,7 +351,7 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
             for j in range(nq):
                 acc += l_map[i, j] * q_r[j]
             for k in range(nb):
-                acc -= q_all[s + 1, i, k] * y_r[k]
+                acc -= qm[i, k] * e_r[k]
             for l in range(nc):
                 acc -= phi[i, l] * ainv_b[l]
             w[i] = acc
@@ -449,19 +443,16 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
             for l in range(nc):
                 acc += amat_inv[i, l] * tmp_c[l]
             p_new[i] = acc
-        big = 0.0
+        norm2 = 0.0
         for j in range(nb):
-            acc = y_r[j]
+            acc = e_r[j]
             for i in range(nc):
                 acc += g[j, i] * p_new[i]
-            y[s + 1, j] = acc
-            a1 = (acc - yhat[j]) * ib
-            a[s + 1, j] = a1
-            v[s + 1, j] = vhat[j] + gamma * dt * a1
-            if not np.isfinite(acc):
-                big = np.inf
-            elif abs(acc) > big:
-                big = abs(acc)
+            eta[s + 1, j] = acc
+            a1 = (acc - ehat[j]) * ib
+            etadd[s + 1, j] = a1
+            etad[s + 1, j] = edhat[j] + gamma * dt * a1
+            norm2 += acc * acc
         for j in range(nq):
             acc = q_r[j]
             for i in range(nc):
@@ -476,6 +467,6 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
             udot[i] = 2.0 * (u_new[i] - u_hist[s, i]) / dt - udot[i]
             u_hist[s + 1, i] = u_new[i]
             mode_hist[s + 1, i] = mode[i]
-        if big > divergence_limit:
-            return y, v, a, q, p_hist, s_hist, u_hist, mode_hist, STATUS_DIVERGED, s + 1
-    return y, v, a, q, p_hist, s_hist, u_hist, mode_hist, STATUS_OK, n_steps
+        if not norm2 <= limit2:  # also catches NaN
+            return eta, etad, etadd, q, p_hist, s_hist, u_hist, mode_hist, STATUS_DIVERGED, s + 1
+    return eta, etad, etadd, q, p_hist, s_hist, u_hist, mode_hist, STATUS_OK, n_steps

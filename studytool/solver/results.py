@@ -16,11 +16,13 @@ Maxima are taken over every ``sampling``-th step (1: every step; the seed: N/100
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
 
 from studytool.bridges.base import Effect, FloatArray
+from studytool.solver.extremes import effect_extremes
 
 
 ZERO_STATIC = 1e-9  # a static maximum below this fraction of its kind's largest is taken as zero
@@ -41,8 +43,40 @@ class EffectMaximum(NamedTuple):
 
 
 @dataclass(frozen=True, eq=False)
+class MaximaTable:
+    """Maxima of every effect as arrays (k,): the fields of ``EffectMaximum``."""
+
+    names: tuple[str, ...]
+    sense: np.ndarray
+    max_static: FloatArray
+    max_dynamic: FloatArray
+    amplification_factor: FloatArray
+    xi: FloatArray
+    xi_static: FloatArray
+    impact_factor: FloatArray
+
+    def rows(self) -> list[EffectMaximum]:
+        cols = (self.sense, self.max_static, self.max_dynamic, self.amplification_factor, self.xi,
+                self.xi_static, self.impact_factor)  # fmt: skip
+        return [EffectMaximum(*row) for row in zip(self.names, *(c.tolist() for c in cols), strict=True)]
+
+
+@lru_cache(maxsize=64)
+def _effect_codes(effects: tuple[Effect, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """Fixed senses and integer kind codes of a set of effects (read-only, shared)."""
+    kinds = sorted({e.kind for e in effects})
+    fixed = np.array([e.sense for e in effects], dtype=np.int64)
+    codes = np.array([kinds.index(e.kind) for e in effects], dtype=np.int64)
+    fixed.flags.writeable = codes.flags.writeable = False
+    return fixed, codes
+
+
+@dataclass(frozen=True, eq=False)
 class CrossingResult:
-    """Histories (one row per step) and derived maxima of one crossing."""
+    """Histories (one row per step) and derived maxima of one crossing.
+
+    The bridge's motion is kept in its mass-normalised modes Φ (``modal_*``, η);
+    ``nodal_*`` recover the masses' motion y = Φ η on first use."""
 
     effects: tuple[Effect, ...]
     time: FloatArray
@@ -59,9 +93,10 @@ class CrossingResult:
     spring_force: FloatArray
     shortening: FloatArray
     slip: np.ndarray
-    nodal_deflection: FloatArray
-    nodal_velocity: FloatArray
-    nodal_acceleration: FloatArray
+    modal_deflection: FloatArray
+    modal_velocity: FloatArray
+    modal_acceleration: FloatArray
+    modes: FloatArray
     periods: FloatArray
     masses: FloatArray
     stiffness: FloatArray
@@ -72,6 +107,27 @@ class CrossingResult:
     def xi(self) -> FloatArray:
         """ξ: leading contact's position over the bridge length (exceeds 1 while rear axles are on)."""
         return self.front_position / self.bridge_length
+
+    @property
+    def nodal_deflection(self) -> FloatArray:
+        """y = Φ η: deflections of the bridge's masses, (steps+1, n)."""
+        return self._nodal("modal_deflection")
+
+    @property
+    def nodal_velocity(self) -> FloatArray:
+        """ẏ = Φ η̇, (steps+1, n)."""
+        return self._nodal("modal_velocity")
+
+    @property
+    def nodal_acceleration(self) -> FloatArray:
+        """ÿ = Φ η̈, (steps+1, n)."""
+        return self._nodal("modal_acceleration")
+
+    def _nodal(self, name: str) -> FloatArray:
+        out = self._cache.get(name)
+        if out is None:
+            out = self._cache[name] = getattr(self, name) @ self.modes.T
+        return out  # type: ignore[return-value]
 
     @property
     def effect_names(self) -> tuple[str, ...]:
@@ -93,37 +149,33 @@ class CrossingResult:
 
     def maxima(self) -> dict[str, EffectMaximum]:
         """Maximum static and dynamic value, A.F., ξ and impact factor of every effect."""
-        if "maxima" in self._cache:
-            return self._cache["maxima"]  # type: ignore[return-value]
-        idx = self._sampled()
-        st, dy = self.static[idx], self.dynamic[idx]
-        fixed = np.array([e.sense for e in self.effects])
-        st_max, st_min = st.max(axis=0), st.min(axis=0)
-        if self.static_envelope is not None:  # exact extremes between the steps
-            st_max = np.maximum(st_max, self.static_envelope[0])
-            st_min = np.minimum(st_min, self.static_envelope[1])
-        auto = np.where(st_max >= -st_min, 1, -1)
-        sense = np.where(fixed != 0, fixed, auto)
-        s_st, s_dy = st * sense, dy * sense
-        i_st, i_dy = np.argmax(s_st, axis=0), np.argmax(s_dy, axis=0)
-        cols = np.arange(sense.size)
-        gsm = np.where(sense > 0, st_max, -st_min)
-        gdm = s_dy[i_dy, cols]
-        # An effect that the static loads do not reach (a zero-force member) has no A.F.
-        kinds = np.array([e.kind for e in self.effects])
-        scale = np.array([np.abs(gsm[kinds == k]).max() for k in kinds])
-        defined = gsm > ZERO_STATIC * scale
-        with np.errstate(divide="ignore", invalid="ignore"):
-            af = np.where(defined, gdm / gsm, np.nan)
-            impact = np.where(defined, np.abs(dy).max(axis=0) / gsm - 1.0, np.nan)
-        xi = self.xi[idx]
-        rows = zip(
-            self.effect_names, sense.tolist(), gsm.tolist(), gdm.tolist(), af.tolist(),
-            xi[i_dy].tolist(), xi[i_st].tolist(), impact.tolist(), strict=True,
-        )  # fmt: skip
-        out = {row[0]: EffectMaximum(*row) for row in rows}
-        self._cache["maxima"] = out
-        return out
+        out = self._cache.get("maxima")
+        if out is None:
+            out = self._cache["maxima"] = dict(zip(self.effect_names, self.maxima_table().rows(), strict=True))
+        return out  # type: ignore[return-value]
+
+    def maxima_table(self) -> MaximaTable:
+        """The maxima of every effect as arrays, in the order of ``effects``."""
+        table = self._cache.get("maxima_table")
+        if table is None:
+            fixed, kinds = _effect_codes(self.effects)
+            k = len(self.effects)
+            if self.static_envelope is not None:  # exact extremes between the steps
+                env_max, env_min = (np.ascontiguousarray(e, dtype=float) for e in self.static_envelope)
+            else:
+                env_max, env_min = np.full(k, -np.inf), np.full(k, np.inf)
+            sense, gsm, gdm, i_dy, i_st, abs_dy, defined = effect_extremes(
+                self.static, self.dynamic, self.sampling, fixed, kinds, env_max, env_min, ZERO_STATIC
+            )
+            # An effect that the static loads do not reach (a zero-force member) has no A.F.
+            with np.errstate(divide="ignore", invalid="ignore"):
+                af = np.where(defined, gdm / gsm, np.nan)
+                impact = np.where(defined, abs_dy / gsm - 1.0, np.nan)
+            xi = self.xi
+            table = self._cache["maxima_table"] = MaximaTable(
+                self.effect_names, sense, gsm, gdm, af, xi[i_dy], xi[i_st], impact
+            )
+        return table  # type: ignore[return-value]
 
     @property
     def amplification_factors(self) -> dict[str, float]:

@@ -81,7 +81,9 @@ class Settings:
 
 @dataclass(frozen=True, eq=False)
 class BridgeDynamics:
-    """Matrices of the bridge model with its damping: M (diag), C, K, periods."""
+    """Matrices of the bridge model with its damping: M (diag), C, K, periods, and in the
+    mass-normalised modes Φ: ω, and the modal damping c_r = Φᵣᵀ C Φᵣ (C is diagonal in the
+    modes for mass-proportional and Rayleigh damping)."""
 
     masses: FloatArray
     damping: FloatArray
@@ -91,25 +93,27 @@ class BridgeDynamics:
     omega: FloatArray = field(repr=False)
     modal_damping: FloatArray = field(repr=False)
 
-    def effective_inverse(self, ib: float, ig: float) -> FloatArray:
-        """(K + M/(βΔt²) + γC/(βΔt))⁻¹ from the mass-normalised modes: C is diagonal in them
-        for mass-proportional and Rayleigh damping, so the inverse is Φ diag(1/d) Φᵀ."""
-        d = self.omega**2 + ib + ig * self.modal_damping
-        return np.ascontiguousarray((self.modes / d) @ self.modes.T)
-
     @classmethod
     def build(cls, model: BridgeModel, settings: Settings) -> BridgeDynamics:
+        """The dynamics of ``model`` with the damping of ``settings`` (cached per model and damping)."""
+        key = ("dynamics", settings.damping_ratio, settings.damping_model)
+        return cached_per_model(model, key, lambda: cls._build(model, settings.damping_ratio, settings.damping_model))  # type: ignore[return-value]
+
+    @classmethod
+    def _build(cls, model: BridgeModel, zeta: float, damping_model: str) -> BridgeDynamics:
         m = np.asarray(model.masses, dtype=float)
         k = np.asarray(model.stiffness, dtype=float)
         omega, modes = modal_analysis(model)
-        zeta = settings.damping_ratio
-        if settings.damping_model == "mass" or omega.size < 2:
+        if damping_model == "mass" or omega.size < 2:
             a_m, b_k = 2 * zeta * omega[0], 0.0
         else:
             w1, w2 = omega[0], omega[1]
             a_m, b_k = 2 * zeta * w1 * w2 / (w1 + w2), 2 * zeta / (w1 + w2)
         c = a_m * np.diag(m) + b_k * k if zeta else np.zeros_like(k)
-        return cls(m, c, k, 2 * np.pi / omega, modes, omega, a_m + b_k * omega**2)
+        out = cls(m, c, k, 2 * np.pi / omega, modes, omega, np.ascontiguousarray(a_m + b_k * omega**2))
+        for arr in (out.masses, out.damping, out.stiffness, out.periods, out.omega, out.modal_damping):
+            arr.flags.writeable = False
+        return out
 
 
 def _model_cache(model: BridgeModel) -> dict[object, object]:
@@ -124,7 +128,7 @@ def _model_cache(model: BridgeModel) -> dict[object, object]:
 CACHE_KIND_LIMIT = 16  # entries of one kind kept per model: memory stays bounded across very different studies
 
 
-def _cached(model: BridgeModel, key: tuple[object, ...], build: Callable[[], object]) -> object:
+def cached_per_model(model: BridgeModel, key: tuple[object, ...], build: Callable[[], object]) -> object:
     """``build()`` once per model and ``key`` (key[0] names the kind); the oldest half of a kind
     is dropped when it reaches ``CACHE_KIND_LIMIT`` entries."""
     cache = _model_cache(model)
@@ -148,18 +152,19 @@ def modal_analysis(model: BridgeModel) -> tuple[FloatArray, FloatArray]:
             raise ModelError(msg)
         return np.sqrt(omega2), modes
 
-    return _cached(model, ("modes",), build)  # type: ignore[return-value]
+    return cached_per_model(model, ("modes",), build)  # type: ignore[return-value]
 
 
 @dataclass(frozen=True, eq=False)
 class CrossingOperators:
-    """Everything the loop and the recovery need from the bridge for one crossing grid (speed-independent):
-    positions (S, c); Q (S, c, n); H (S, c, c); A (k, n); B and e per contact, (c, S, k)."""
+    """Everything the loop and the recovery need from the bridge for one crossing grid (speed-independent),
+    the bridge's DOFs in its mass-normalised modes Φ: positions (S, c); QΦ (S, c, n); H (S, c, c);
+    AΦ (k, n); B and e per contact, (c, S, k)."""
 
     positions: FloatArray
-    q_all: FloatArray
+    qm_all: FloatArray
     h_all: FloatArray
-    amat: FloatArray
+    amat_modal: FloatArray
     bmat: FloatArray
     emat: FloatArray
 
@@ -173,7 +178,7 @@ def crossing_operators(
     weight or springs, so a parametric sweep evaluates them once.
     """
     key = ("operators", n_cross, n_total, tuple(np.asarray(offsets, float)), tuple(np.asarray(tracks, int)))
-    return _cached(model, key, lambda: _build_operators(model, offsets, tracks, n_cross, n_total))  # type: ignore[return-value]
+    return cached_per_model(model, key, lambda: _build_operators(model, offsets, tracks, n_cross, n_total))  # type: ignore[return-value]
 
 
 def _build_operators(
@@ -183,22 +188,23 @@ def _build_operators(
     front = np.arange(n_total + 1) * (length / n_cross)
     positions = front[:, None] - np.asarray(offsets, float)[None, :]
     q_all, h_all, amat, bmat, emat = model.operators(positions, tracks)
+    _, modes = modal_analysis(model)
     ops = CrossingOperators(
         positions,
-        np.ascontiguousarray(q_all, dtype=float),
+        np.ascontiguousarray(np.asarray(q_all, dtype=float) @ modes),
         np.ascontiguousarray(h_all, dtype=float),
-        np.ascontiguousarray(amat, dtype=float),
+        np.ascontiguousarray(np.asarray(amat, dtype=float) @ modes),
         np.ascontiguousarray(np.moveaxis(bmat, -1, 0), dtype=float),
         np.ascontiguousarray(np.moveaxis(emat, -1, 0), dtype=float),
     )
-    for arr in (ops.positions, ops.q_all, ops.h_all, ops.amat, ops.bmat, ops.emat):
+    for arr in (ops.positions, ops.qm_all, ops.h_all, ops.amat_modal, ops.bmat, ops.emat):
         arr.flags.writeable = False
     return ops
 
 
 def _largest_flexibility(model: BridgeModel) -> float:
     """max |K⁻¹|: the deflection scale of a unit load, for the divergence check (cached)."""
-    return _cached(model, ("flexibility",), lambda: float(np.abs(np.linalg.inv(np.asarray(model.stiffness, float))).max()))  # type: ignore[return-value]
+    return cached_per_model(model, ("flexibility",), lambda: float(np.abs(np.linalg.inv(np.asarray(model.stiffness, float))).max()))  # type: ignore[return-value]
 
 
 def _static_envelope(model: BridgeModel, vehicle: VehicleSystem, travel: float) -> tuple[FloatArray, FloatArray] | None:
@@ -215,7 +221,7 @@ def _static_envelope(model: BridgeModel, vehicle: VehicleSystem, travel: float) 
         return model.operators(positions, vehicle.tracks)[-1]
 
     key = ("envelope", round(travel, 9), tuple(vehicle.offsets.tolist()), tuple(vehicle.tracks.tolist()))
-    emat = _cached(model, key, build)
+    emat = cached_per_model(model, key, build)
     static = np.einsum("skc,c->sk", emat, vehicle.static_loads)
     return static.max(axis=0), static.min(axis=0)
 
@@ -239,27 +245,30 @@ def _profile_values(profile: Profile, x: FloatArray) -> FloatArray:
 
 def _shortest_period_bound(dyn: BridgeDynamics, veh: VehicleSystem) -> float:
     """A lower bound of the coupled system's shortest period (Weyl: λ_max(A+B) ≤ λ_max(A) + λ_max(B))."""
-    lam_b = float((2 * np.pi / dyn.periods[-1]) ** 2)
-    mass = veh.mass
-    diagonal = not np.any(mass - np.diag(np.diagonal(mass)))
-    mv_min = float(np.diagonal(mass).min() if diagonal else np.linalg.eigvalsh(mass).min())
+    lam_b = float(dyn.omega[-1]) ** 2
+    mass, kv = veh.mass, veh.stiffness
+    if mass.shape == (1, 1):
+        mv_min, lam_v = float(mass[0, 0]), float(kv[0, 0] / mass[0, 0])
+    else:
+        diagonal = not (mass - np.diag(np.diagonal(mass))).any()
+        mv_min = float(np.diagonal(mass).min() if diagonal else np.linalg.eigvalsh(mass).min())
+        lam_v = float(linalg.eigvalsh(kv, mass).max()) if kv.any() else 0.0
     lam_c = float(veh.tire_stiffness.sum()) * (1 / float(dyn.masses.min()) + 1 / mv_min)
-    kv = veh.stiffness
-    lam_v = float(linalg.eigvalsh(kv, veh.mass).max()) if np.any(kv) else 0.0
     return 2 * np.pi / math.sqrt(lam_b + lam_c + lam_v)
 
 
 def _coupled_shortest_period(
-    dyn: BridgeDynamics, veh: VehicleSystem, q_all: FloatArray, h_all: FloatArray
+    dyn: BridgeDynamics, veh: VehicleSystem, qm_all: FloatArray, h_all: FloatArray
 ) -> tuple[float, int]:
-    """Shortest period of the coupled system at sampled steps, and the step where it is shortest."""
-    steps = np.unique(np.linspace(0, q_all.shape[0] - 1, 41).astype(int))
+    """Shortest period of the coupled system at sampled steps, and the step where it is shortest
+    (the bridge in its modes: stiffness diag(ω²), unit masses)."""
+    steps = np.unique(np.linspace(0, qm_all.shape[0] - 1, 41).astype(int))
     best, where = math.inf, 0
-    mass = linalg.block_diag(np.diag(dyn.masses), veh.mass)
+    mass = linalg.block_diag(np.eye(dyn.omega.size), veh.mass)
     for s in steps:
-        qm, hd = q_all[s], np.diagonal(h_all[s])
+        qm, hd = qm_all[s], np.diagonal(h_all[s])
         k_eff = veh.tire_stiffness / (1 + veh.tire_stiffness * hd)
-        top = np.hstack([dyn.stiffness + qm.T @ (k_eff[:, None] * qm), -qm.T @ (k_eff[:, None] * veh.contact_map)])
+        top = np.hstack([np.diag(dyn.omega**2) + qm.T @ (k_eff[:, None] * qm), -qm.T @ (k_eff[:, None] * veh.contact_map)])
         bottom = np.hstack(
             [-veh.contact_map.T @ (k_eff[:, None] * qm), veh.stiffness + veh.contact_map.T @ (k_eff[:, None] * veh.contact_map)]
         )
@@ -299,7 +308,8 @@ def simulate_crossing(
     dyn = BridgeDynamics.build(model, settings)
     length = float(model.length)
     beta = settings.newmark_beta
-    t_bound = _shortest_period_bound(dyn, vehicle)
+    limit = stability_limit(beta)
+    t_bound = _shortest_period_bound(dyn, vehicle) if settings.steps is None or math.isfinite(limit) else 0.0
     if settings.steps is None:
         dt_target = t_bound / settings.steps_per_period
         n_cross = max(2, math.ceil(length / (speed * dt_target)))
@@ -309,16 +319,12 @@ def simulate_crossing(
     dt = dx / speed
     tail = vehicle.total_length
     n_total = crossing_steps(n_cross, length, tail)
-    n_total += math.ceil(settings.free_vibration * dyn.periods[0] / dt - 1e-9)
+    if settings.free_vibration:
+        n_total += math.ceil(settings.free_vibration * dyn.periods[0] / dt - 1e-9)
 
-    s_idx = np.arange(n_total + 1)
-    front = s_idx * dx
     ops = crossing_operators(model, vehicle.offsets, vehicle.tracks, n_cross, n_total)
-    positions, q_all, h_all = ops.positions, ops.q_all, ops.h_all
-
-    limit = stability_limit(beta)
     if dt > limit * t_bound:
-        t_min, at = _coupled_shortest_period(dyn, vehicle, q_all, h_all)
+        t_min, at = _coupled_shortest_period(dyn, vehicle, ops.qm_all, ops.h_all)
         if dt > limit * t_min:
             msg = (
                 f"time step Δt = {dt:.4g} is beyond the stability limit of Newmark's method with β = {beta:.4g}: "
@@ -327,70 +333,61 @@ def simulate_crossing(
                 f"use at least {math.ceil(length / (speed * limit * t_min))} steps, or β = 1/4"
             )
             raise SolverError(msg)
+    dampers = bool(vehicle.tire_damping.any() or vehicle.suspension_damping.any())
+    if settings.friction_rule == "seed" and dampers:
+        msg = "friction_rule: found seed with tire or suspension dampers; the seed's rule has none, use friction_rule exact"
+        raise ModelError(msg)
 
-    d_all = np.ascontiguousarray(_profile_values(profile, positions))
+    d_all = np.ascontiguousarray(_profile_values(profile, ops.positions))
     ib = 1.0 / (beta * dt * dt)
     ig = _GAMMA / (beta * dt)
-    keff_inv = dyn.effective_inverse(ib, ig)
     kveff = vehicle.stiffness + vehicle.mass * ib + vehicle.damping * ig
-    if kveff.shape == (1, 1):
-        kveff_inv = 1.0 / kveff
-    else:
-        kveff_inv = np.linalg.inv(kveff)
+    kveff_inv = 1.0 / kveff if kveff.shape == (1, 1) else np.linalg.inv(kveff)
 
     # Initial state of the contacts (Art. 9.3, 13).
     kt, ks, flim = vehicle.tire_stiffness, vehicle.suspension_stiffness, vehicle.friction_limit
     s0, f0 = vehicle.initial_spring_force, vehicle.initial_friction
-    finite_ks = np.isfinite(ks)
-    us0 = np.where(finite_ks, (s0 - f0) / np.where(finite_ks, ks, 1.0), 0.0)
-    u0 = s0 / kt + us0
-    with np.errstate(invalid="ignore"):
-        uu0 = np.where(np.isfinite(flim), u0 + (flim - f0) / kt, np.inf)
-        ul0 = np.where(np.isfinite(flim), u0 - (flim + f0) / kt, -np.inf)
-    law = np.full(vehicle.contacts, newmark.LAW_SEED if settings.friction_rule == "seed" else newmark.LAW_EXACT)
-    if settings.friction_rule == "seed" and (np.any(vehicle.tire_damping) or np.any(vehicle.suspension_damping)):
-        msg = "friction_rule: found seed with tire or suspension dampers; the seed's rule has none, use friction_rule exact"
-        raise ModelError(msg)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        finite_ks = np.isfinite(ks)
+        us0 = np.where(finite_ks, (s0 - f0) / ks, 0.0)
+        u0 = s0 / kt + us0
+        finite_f = np.isfinite(flim)
+        uu0 = np.where(finite_f, u0 + (flim - f0) / kt, np.inf)
+        ul0 = np.where(finite_f, u0 - (flim + f0) / kt, -np.inf)
+    law = np.full(vehicle.contacts, newmark.LAW_SEED if settings.friction_rule == "seed" else newmark.LAW_EXACT, dtype=np.int64)
     target = u0 - d_all[0]
-    if vehicle.contact_map_is_identity:
-        q0 = target.copy()
-    else:
-        q0 = linalg.lstsq(vehicle.contact_map, target)[0]
-    nb = dyn.masses.size
+    q0 = target if vehicle.contact_map_is_identity else linalg.lstsq(vehicle.contact_map, target)[0]
+    # ‖η‖₂ = √(yᵀMy) ≥ √m_min·max|y|: stop when the deflections may pass 10⁶ times the static scale
     scale = float(np.abs(vehicle.static_loads).sum()) * _largest_flexibility(model)
-    y, v, a, _q, p, s_hist, u_hist, mode, status, stopped = newmark.integrate(
+    eta, etad, etadd, _q, p, s_hist, u_hist, mode, status, stopped = newmark.integrate(
         dt,
         beta,
         _GAMMA,
-        dyn.masses,
-        np.ascontiguousarray(dyn.damping),
-        np.ascontiguousarray(dyn.stiffness),
-        np.ascontiguousarray(keff_inv),
-        np.ascontiguousarray(vehicle.mass, dtype=float),
-        np.ascontiguousarray(vehicle.damping, dtype=float),
-        np.ascontiguousarray(vehicle.stiffness, dtype=float),
-        np.ascontiguousarray(kveff_inv),
-        np.ascontiguousarray(vehicle.contact_map, dtype=float),
-        q_all,
-        h_all,
+        dyn.omega**2,
+        dyn.modal_damping,
+        ops.qm_all,
+        ops.h_all,
+        _c(vehicle.mass),
+        _c(vehicle.damping),
+        _c(vehicle.stiffness),
+        _c(kveff_inv),
+        _c(vehicle.contact_map),
         d_all,
-        np.ascontiguousarray(vehicle.unsprung_masses, dtype=float),
-        np.ascontiguousarray(vehicle.static_loads, dtype=float),
-        np.ascontiguousarray(kt, dtype=float),
-        np.ascontiguousarray(ks, dtype=float),
-        np.ascontiguousarray(flim, dtype=float),
-        np.ascontiguousarray(vehicle.tire_damping, dtype=float),
-        np.ascontiguousarray(vehicle.suspension_damping, dtype=float),
-        law.astype(np.int64),
-        np.zeros(nb),
-        np.zeros(nb),
-        np.ascontiguousarray(q0, dtype=float),
-        np.ascontiguousarray(vehicle.initial_velocity, dtype=float),
-        np.ascontiguousarray(s0, dtype=float),
-        np.ascontiguousarray(us0, dtype=float),
-        np.ascontiguousarray(uu0, dtype=float),
-        np.ascontiguousarray(ul0, dtype=float),
-        1e6 * scale,
+        _c(vehicle.unsprung_masses),
+        _c(vehicle.static_loads),
+        _c(kt),
+        _c(ks),
+        _c(flim),
+        _c(vehicle.tire_damping),
+        _c(vehicle.suspension_damping),
+        law,
+        _c(q0),
+        _c(vehicle.initial_velocity),
+        _c(s0),
+        _c(us0),
+        _c(uu0),
+        _c(ul0),
+        1e6 * scale * math.sqrt(float(dyn.masses.min())),
     )
     if status != newmark.STATUS_OK:
         msg = (
@@ -399,16 +396,12 @@ def simulate_crossing(
         )
         raise SolverError(msg)
 
-    envelope = _static_envelope(model, vehicle, n_total * dx)
-    dynamic = y @ ops.amat.T
-    static = np.zeros_like(dynamic)
-    for i, p_st in enumerate(vehicle.static_loads.tolist()):
-        dynamic += ops.bmat[i] * p[:, i : i + 1]
-        static += ops.emat[i] * p_st
+    dynamic, static = _recover(eta, p, ops, vehicle.static_loads)
+    s_idx = np.arange(n_total + 1)
     return CrossingResult(
         effects=tuple(model.effects),
         time=s_idx * dt,
-        front_position=front,
+        front_position=s_idx * dx,
         bridge_length=length,
         steps=n_cross,
         time_step=dt,
@@ -421,11 +414,28 @@ def simulate_crossing(
         spring_force=s_hist,
         shortening=u_hist,
         slip=mode,
-        nodal_deflection=y,
-        nodal_velocity=v,
-        nodal_acceleration=a,
+        modal_deflection=eta,
+        modal_velocity=etad,
+        modal_acceleration=etadd,
+        modes=dyn.modes,
         periods=dyn.periods,
         masses=dyn.masses,
         stiffness=dyn.stiffness,
-        static_envelope=envelope,
+        static_envelope=_static_envelope(model, vehicle, n_total * dx),
     )
+
+
+def _c(a: FloatArray) -> FloatArray:
+    """A C-contiguous float64 array (the kernel's argument type)."""
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def _recover(eta: FloatArray, p: FloatArray, ops: CrossingOperators, static_loads: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Effect histories: dynamic E = (AΦ) η + Σᵢ Bᵢ Pᵢ and static E_st = Σᵢ eᵢ P_st,i, (steps+1, k)."""
+    dynamic = eta @ ops.amat_modal.T
+    loads = np.asarray(static_loads, dtype=float)
+    if loads.size == 1:
+        dynamic += ops.bmat[0] * p
+        return dynamic, ops.emat[0] * float(loads[0])
+    dynamic += np.einsum("csk,sc->sk", ops.bmat, p)
+    return dynamic, np.einsum("csk,c->sk", ops.emat, loads)

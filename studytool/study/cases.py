@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from functools import lru_cache
 
-from studytool.bridges.beam import ContinuousBeam
+from studytool.bridges.beam import BeamModel, ContinuousBeam
 from studytool.parametric import AxleRatios, SeedLoading, simulate
 from studytool.solver.results import CrossingResult
 
@@ -51,10 +52,14 @@ def loading_of(case: Mapping[str, object]) -> SeedLoading:
                        label="three axles")  # fmt: skip
 
 
-def bridge_of(case: Mapping[str, object]) -> ContinuousBeam:
-    return ContinuousBeam.three_span(
-        float(case["span_ratio"]), int(case["side_panels"]), int(case["center_panels"])  # type: ignore[arg-type, call-overload]
-    )
+def bridge_of(case: Mapping[str, object]) -> BeamModel:
+    """The built model of a case's three-span bridge (one per distinct bridge in a process)."""
+    return _three_span_model(float(case["span_ratio"]), int(case["side_panels"]), int(case["center_panels"]))  # type: ignore[arg-type, call-overload]
+
+
+@lru_cache(maxsize=64)
+def _three_span_model(span_ratio: float, side_panels: int, center_panels: int) -> BeamModel:
+    return ContinuousBeam.three_span(span_ratio, side_panels, center_panels).model()
 
 
 def run_case(case: Mapping[str, object], maxima_sampling: str = "every step", free_vibration: float = 0.0) -> CrossingResult:

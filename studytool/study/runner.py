@@ -19,6 +19,7 @@ import os
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import asdict, dataclass
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -100,13 +101,23 @@ def _summary(record: dict[str, object], result) -> dict[str, object]:  # type: i
     # normalisations W·L³/EI (deflections), W·L (moments) and W (reactions) all divide by W;
     # a truss study reports member forces in lb and deflections in inches, as its seed.
     weight = float(result.static_loads.sum()) if record.get("bridge", "beam") == "beam" else 1.0
-    for name, m in result.maxima().items():
-        row[f"{name}_static_max"] = m.sense * m.max_static / weight
-        row[f"{name}_dynamic_max"] = m.sense * m.max_dynamic / weight
-        row[f"{name}_af"] = m.amplification_factor
-        row[f"{name}_xi"] = m.xi
-        row[f"{name}_impact"] = m.impact_factor
+    table = result.maxima_table()
+    signed = table.sense / weight
+    columns = (
+        ("static_max", signed * table.max_static),
+        ("dynamic_max", signed * table.max_dynamic),
+        ("af", table.amplification_factor),
+        ("xi", table.xi),
+        ("impact", table.impact_factor),
+    )
+    for suffix, values in columns:
+        row.update(zip(_column_names(table.names, suffix), values.tolist(), strict=True))
     return row
+
+
+@lru_cache(maxsize=16)
+def _column_names(effects: tuple[str, ...], suffix: str) -> tuple[str, ...]:
+    return tuple(f"{name}_{suffix}" for name in effects)
 
 
 def _history(result) -> dict[str, np.ndarray]:  # type: ignore[no-untyped-def]

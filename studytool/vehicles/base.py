@@ -56,7 +56,7 @@ class VehicleSystem:
     def contact_map_is_identity(self) -> bool:
         """True when each contact spring acts on its own coordinate (the highway units)."""
         cmap = self.contact_map
-        return cmap.shape[0] == cmap.shape[1] and bool(np.array_equal(cmap, np.eye(cmap.shape[0])))
+        return cmap.shape[0] == cmap.shape[1] and bool((cmap == np.eye(cmap.shape[0])).all())
 
     @property
     def contacts(self) -> int:

@@ -16,6 +16,7 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -118,11 +119,11 @@ class HighwayVehicle:
         if self.start and len(self.start) != n:
             msg = f"initial conditions: found {len(self.start)} for {n} axles; expected one per axle or none"
             raise ModelError(msg)
-        if np.any(self.static_loads() <= 0):
+        load_fractions, _, singular = self._shape()
+        if (load_fractions <= 0).any():
             msg = f"static axle loads: found {self.static_loads()}; expected every axle to carry load"
             raise ModelError(msg)
-        evals = np.linalg.eigvalsh(self.inertia_coefficients())
-        if evals.min() <= 1e-12 * max(evals.max(), 1.0):
+        if singular:
             msg = (
                 "vehicle inertia matrix A (Eq. 2) is singular: an axle has no mass to move; "
                 "give it an axle weight w_i or a share of a sprung weight"
@@ -214,37 +215,20 @@ class HighwayVehicle:
     def axles(self) -> int:
         return len(self.suspensions)
 
-    def _fractions(self) -> tuple[float, ...]:
-        w = (*self.axle_weights, 0.0, 0.0)[:3]
-        return self.tractor_weight, self.trailer_weight, w[0], w[1], w[2]
+    def _shape(self) -> tuple[FloatArray, FloatArray, bool]:
+        """P_st,i/W, the matrix A and whether A is singular: they depend on the fractions only (cached)."""
+        return _unit_shape(
+            self.axles, self.tractor_weight, self.trailer_weight, tuple(self.axle_weights),
+            self.tractor_index, self.trailer_index, self.a1, self.a3, self.a5,
+        )  # fmt: skip
 
     def static_loads(self) -> FloatArray:
         """P_st,i [force] from the geometry: axle 1 a1·W1 + a5·a3·W2 + w1, and so on."""
-        return static_axle_loads(
-            self.weight, self.axles, self.tractor_weight, self.trailer_weight, self.axle_weights, self.a1, self.a3, self.a5
-        )
+        return self.weight * self._shape()[0]
 
     def inertia_coefficients(self) -> FloatArray:
         """The dimensionless matrix A of Eq. 3 (order = number of axles)."""
-        n = self.axles
-        if n == 1:
-            return np.array([[1.0]])
-        w1f, w2f, u1, u2, u3 = self._fractions()
-        a1, a3, a5 = self.a1, self.a3, self.a5
-        a2, a4 = 1 - a1, 1 - a3
-        i1, i2 = self.tractor_index, self.trailer_index
-        if n == 2:
-            w2f, u3 = 0.0, 0.0
-        t = (a3 * a3 + a3 * a4 * i2) * w2f
-        a = np.empty((3, 3))
-        a[0, 0] = (a1 * a1 + a1 * a2 * i1) * w1f + a5 * a5 * t + u1
-        a[0, 1] = a1 * a2 * (1 - i1) * w1f + a5 * (1 - a5) * t
-        a[0, 2] = a3 * a4 * a5 * (1 - i2) * w2f
-        a[1, 1] = (a2 * a2 + a1 * a2 * i1) * w1f + (1 - a5) ** 2 * t + u2
-        a[1, 2] = a3 * a4 * (1 - a5) * (1 - i2) * w2f
-        a[2, 2] = (a4 * a4 + a3 * a4 * i2) * w2f + u3
-        a[1, 0], a[2, 0], a[2, 1] = a[0, 1], a[0, 2], a[1, 2]
-        return a[:n, :n]
+        return self._shape()[1].copy()
 
     def offsets(self) -> FloatArray:
         """Distance of each axle behind the front axle [length]."""
@@ -293,3 +277,38 @@ class HighwayVehicle:
             initial_friction=f0,
             initial_velocity=np.array([st.bounce_velocity for st in starts]),
         )
+
+
+@lru_cache(maxsize=256)
+def _unit_shape(
+    n: int, w1f: float, w2f: float, axle_weights: tuple[float, ...], i1: float, i2: float, a1: float, a3: float, a5: float
+) -> tuple[FloatArray, FloatArray, bool]:
+    """Axle-load fractions P_st,i/W, the matrix A of Eq. 3 and whether A is singular (arrays read-only)."""
+    fractions = static_axle_loads(1.0, n, w1f, w2f, axle_weights, a1, a3, a5)
+    a = _inertia_coefficients(n, w1f, w2f, (*axle_weights, 0.0, 0.0)[:3], i1, i2, a1, a3, a5)
+    evals = np.linalg.eigvalsh(a)
+    singular = bool(evals.min() <= 1e-12 * max(evals.max(), 1.0))
+    fractions.flags.writeable = a.flags.writeable = False
+    return fractions, a, singular
+
+
+def _inertia_coefficients(
+    n: int, w1f: float, w2f: float, u: tuple[float, ...], i1: float, i2: float, a1: float, a3: float, a5: float
+) -> FloatArray:
+    """The dimensionless matrix A of Eq. 3 (order n) from the weight fractions and geometry."""
+    if n == 1:
+        return np.array([[1.0]])
+    u1, u2, u3 = u
+    a2, a4 = 1 - a1, 1 - a3
+    if n == 2:
+        w2f, u3 = 0.0, 0.0
+    t = (a3 * a3 + a3 * a4 * i2) * w2f
+    a = np.empty((3, 3))
+    a[0, 0] = (a1 * a1 + a1 * a2 * i1) * w1f + a5 * a5 * t + u1
+    a[0, 1] = a1 * a2 * (1 - i1) * w1f + a5 * (1 - a5) * t
+    a[0, 2] = a3 * a4 * a5 * (1 - i2) * w2f
+    a[1, 1] = (a2 * a2 + a1 * a2 * i1) * w1f + (1 - a5) ** 2 * t + u2
+    a[1, 2] = a3 * a4 * (1 - a5) * (1 - i2) * w2f
+    a[2, 2] = (a4 * a4 + a3 * a4 * i2) * w2f + u3
+    a[1, 0], a[2, 0], a[2, 1] = a[0, 1], a[0, 2], a[1, 2]
+    return a[:n, :n]
