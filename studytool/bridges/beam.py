@@ -306,7 +306,19 @@ class BeamModel(OperatorViews):
             self._effect_elem[sec] = e
             self._effect_xi[sec] = xi
             self._effect_rows[sec[:, None], 2 * e[:, None] + np.arange(4)[None, :]] = vals
+        # Every linear map of the loads as rows over the mesh DOFs, so that a unit load, whose
+        # consistent load vector f(x) has four entries, needs four rows of each: with d = f K⁻¹,
+        # g(x) = f G (deflections of the masses), Q(x) = g K = f (G K), e(x) = f (K⁻¹ Cᵀ + R) + local
+        # (C the effect functionals, R picks the support's own load for a reaction), and
+        # B(x) = e(x) − Q(x) e_n = f (K⁻¹ Cᵀ + R − G K e_n) + local, e_n the influence at the masses.
+        reaction_pick = np.zeros((2 * nn, k_eff))
+        has_r = self._reaction_dof >= 0
+        reaction_pick[self._reaction_dof[has_r], np.flatnonzero(has_r)] = 1.0
+        self._g_rows = np.ascontiguousarray(kinv_all[:, w_dofs])
+        self._q_rows = self._g_rows @ self.stiffness
+        self._e_rows = kinv_all @ self._effect_rows.T + reaction_pick
         self._node_influence = self.static_influence(self.dof_positions)  # (n, k)
+        self._b_rows = self._e_rows - self._q_rows @ self._node_influence
         self._amat = self._node_influence.T @ self.stiffness
 
     # ------------------------------------------------------------------ geometry
@@ -316,25 +328,22 @@ class BeamModel(OperatorViews):
         xi = (x - self.mesh_x[e]) / self._elem_len[e]
         return e, np.clip(xi, 0.0, 1.0)
 
-    def _load_vectors(self, x: FloatArray) -> tuple[FloatArray, np.ndarray, FloatArray, FloatArray]:
-        """Consistent nodal load vectors (len(x), all DOFs) of unit loads; zero off the beam."""
+    def _load_vectors(self, x: FloatArray) -> tuple[FloatArray, np.ndarray, np.ndarray, FloatArray, np.ndarray]:
+        """The four nonzero entries of the consistent load vector of a unit load at each x and their
+        DOFs, (len(x), 4) each (zero off the beam), with the element and ξ of each load."""
         x = np.asarray(x, dtype=float).ravel()
         tol = _MERGE_TOL * self.length
         on = (x >= -tol) & (x <= self.length + tol)
         e, xi = self._locate(np.clip(x, 0.0, self.length))
-        f = np.zeros((x.size, 2 * self.mesh_x.size))
-        vals = _hermite(xi, self._elem_len[e])
-        rows = np.arange(x.size)[:, None]
+        vals = _hermite(xi, self._elem_len[e]) * on[:, None]
         cols = 2 * e[:, None] + np.arange(4)[None, :]
-        f[rows, cols] = vals * on[:, None]
-        return f, e, xi, on
+        return vals, cols, e, xi, on
 
     # --------------------------------------------------------------- influence
     def nodal_deflections(self, x: FloatArray) -> FloatArray:
         """g(x): deflections of the mass DOFs under a unit load at each x, (len(x), n)."""
-        f, *_ = self._load_vectors(x)
-        d = f @ self._kinv_all
-        return d[:, 2 * self._dof_nodes]
+        vals, cols, *_ = self._load_vectors(x)
+        return _apply(vals, cols, self._g_rows)
 
     def operators(
         self, positions: FloatArray, tracks: np.ndarray | None = None
@@ -347,53 +356,48 @@ class BeamModel(OperatorViews):
         pos = np.asarray(positions, dtype=float)
         shape = pos.shape
         c = shape[-1] if pos.ndim else 1
-        flat = pos.reshape(-1)
-        f, e, xi, on = self._load_vectors(flat)
-        d = f @ self._kinv_all
-        g = d[:, 2 * self._dof_nodes]
-        q = g @ self.stiffness
-        # δ(xi, xj) over contact pairs of the same time step.
-        f3 = f.reshape(-1, c, f.shape[1])
-        d3 = d.reshape(-1, c, d.shape[1])
-        delta = np.einsum("sik,sjk->sij", d3, f3)
+        vals, cols, e, xi, on = self._load_vectors(pos.reshape(-1))
+        g = _apply(vals, cols, self._g_rows)
+        q = _apply(vals, cols, self._q_rows)
+        local = self._local_effects(e, xi, on)
+        e_x = _apply(vals, cols, self._e_rows) + local
+        b = _apply(vals, cols, self._b_rows) + local
+        # δ(xᵢ, xⱼ) = f(xᵢ) K⁻¹ f(xⱼ) over contact pairs of the same time step, plus the element's
+        # own solution when both loads are in one element.
+        v3, c3 = vals.reshape(-1, c, 4), cols.reshape(-1, c, 4)
+        block = self._kinv_all[c3[:, :, None, :, None], c3[:, None, :, None, :]]  # (S, c, c, 4, 4)
+        delta = np.einsum("sia,sijab,sjb->sij", v3, block, v3)
         e3, xi3, on3 = e.reshape(-1, c), xi.reshape(-1, c), on.reshape(-1, c)
         same = (e3[:, :, None] == e3[:, None, :]) & on3[:, :, None] & on3[:, None, :]
-        if np.any(same):
+        if same.any():
             h = self._elem_len[e3]
-            local = _fixed_fixed_deflection(
+            local_pair = _fixed_fixed_deflection(
                 xi3[:, :, None], xi3[:, None, :], h[:, :, None], self._elem_ei[e3][:, :, None]
             )
-            delta = delta + np.where(same, local, 0.0)
-        g3 = g.reshape(-1, c, g.shape[1])
-        q3 = q.reshape(-1, c, q.shape[1])
-        hmat = delta - np.einsum("sik,sjk->sij", q3, g3)
-        e_x = self._influence(f, d, e, xi, on)
-        b = e_x - q @ self._node_influence
-        b = np.moveaxis(b.reshape(-1, c, b.shape[1]), 1, 2).reshape(*shape[:-1], -1, c)
-        e_x = np.moveaxis(e_x.reshape(-1, c, e_x.shape[1]), 1, 2).reshape(*shape[:-1], -1, c)
+            delta = delta + np.where(same, local_pair, 0.0)
+        hmat = delta - np.einsum("sik,sjk->sij", q.reshape(-1, c, q.shape[1]), g.reshape(-1, c, g.shape[1]))
+        k = e_x.shape[1]
+        b = np.moveaxis(b.reshape(-1, c, k), 1, 2).reshape(*shape[:-1], k, c)
+        e_x = np.moveaxis(e_x.reshape(-1, c, k), 1, 2).reshape(*shape[:-1], k, c)
         return q.reshape(*shape, -1), hmat.reshape(*shape, c), self._amat, b, e_x
 
     def static_influence(self, x: FloatArray) -> FloatArray:
         """e(x): every effect under a unit load at each x, (len(x), k)."""
-        f, e, xi, on = self._load_vectors(x)
-        return self._influence(f, f @ self._kinv_all, e, xi, on)
+        vals, cols, e, xi, on = self._load_vectors(x)
+        return _apply(vals, cols, self._e_rows) + self._local_effects(e, xi, on)
 
-    def _influence(self, f: FloatArray, d: FloatArray, e: np.ndarray, xi: FloatArray, on: np.ndarray) -> FloatArray:
-        out = d @ self._effect_rows.T
-        reaction = self._reaction_dof >= 0
-        if reaction.any():
-            out[:, reaction] += f[:, self._reaction_dof[reaction]]
-        # a load in the element of a section adds the fixed-fixed element's local solution
+    def _local_effects(self, e: np.ndarray, xi: FloatArray, on: np.ndarray) -> FloatArray:
+        """The fixed-fixed element's own solution at each section for loads in its element, (len(e), k)."""
+        out = np.zeros((e.size, self._effect_elem.size))
         rows, cols = np.nonzero((e[:, None] == self._effect_elem[None, :]) & on[:, None])
         if rows.size:
             elem, kind = self._effect_elem[cols], self._effect_kind[cols]
             xp, xa, h = self._effect_xi[cols], xi[rows], self._elem_len[elem]
-            loc = np.where(
+            out[rows, cols] = np.where(
                 kind == _KIND_CODES["deflection"],
                 _fixed_fixed_deflection(xp, xa, h, self._elem_ei[elem]),
                 np.where(kind == _KIND_CODES["moment"], _fixed_fixed_moment(xp, xa, h), _fixed_fixed_shear(xp, xa, h)),
             )
-            out[rows, cols] += loc
         return out
 
     # ----------------------------------------------------------------- dynamics
@@ -421,6 +425,11 @@ def _hermite_ddd(h: FloatArray | float) -> FloatArray:
     """Third x-derivatives of the Hermite shape functions (constant in the element), (..., 4)."""
     h = np.asarray(h, dtype=float)
     return np.stack([12 / h**3, 6 / h**2, -12 / h**3, 6 / h**2], axis=-1)
+
+
+def _apply(vals: FloatArray, cols: np.ndarray, rows: FloatArray) -> FloatArray:
+    """f @ rows for load vectors f given by their four nonzero entries ``vals`` at DOFs ``cols``."""
+    return np.einsum("ma,mak->mk", vals, rows[cols])
 
 
 def _nearest(grid: FloatArray, x: FloatArray) -> np.ndarray:

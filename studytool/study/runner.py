@@ -19,19 +19,19 @@ import os
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import asdict, dataclass
-from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from studytool.errors import StudytoolError
-from studytool.study.cases import run_case, run_truss_case
 from studytool.study.params import EFFECT_NAMES, case_columns
 from studytool.study.sheet import SOLVER_VERSION, StudySpec
-from studytool.study.store import ResultStore, atomic_path, atomic_write_bytes
+from studytool.study.store import ChunkRows, ResultStore, atomic_path, atomic_write_bytes
+from studytool.study.worker import MAX_AXLES, ignore_interrupts, run_chunk, run_tagged
 
-MAX_AXLES = 3
+TEXT_COLUMNS = ("status", "error")
+
 FAULTS_ENV = "STUDYTOOL_FAULT_INJECTION"  # testing aid: {"case number": "raise" | "exit"}
 TRACE_ENV = "STUDYTOOL_TRACE"  # testing aid: a file that receives the id of every case computed
 
@@ -79,7 +79,12 @@ def effect_names(bridge: str = "beam") -> tuple[str, ...]:
 
 def result_columns(bridge: str = "beam") -> list[str]:
     """Result columns of `cases.csv` after the inputs (documented in docs/results.md)."""
-    cols = ["status", "error", "fundamental_period", "time_step", "steps_run"]
+    return list(TEXT_COLUMNS) + numeric_columns(bridge)
+
+
+def numeric_columns(bridge: str = "beam") -> list[str]:
+    """The numeric result columns, in the order of `cases.csv`."""
+    cols = ["fundamental_period", "time_step", "steps_run"]
     for i in range(1, MAX_AXLES + 1):
         cols += [f"P{i}_af", f"P{i}_xi"]
     for name in effect_names(bridge):
@@ -87,97 +92,13 @@ def result_columns(bridge: str = "beam") -> list[str]:
     return cols
 
 
-# ---------------------------------------------------------------- workers
-def _summary(record: dict[str, object], result) -> dict[str, object]:  # type: ignore[no-untyped-def]
-    row: dict[str, object] = {"status": "ok", "error": ""}
-    row["fundamental_period"] = float(result.periods[0])
-    row["time_step"] = float(result.time_step)
-    row["steps_run"] = int(result.time.size - 1)
-    paf, pxi = result.interaction_amplification(), result.interaction_xi()
-    for i in range(MAX_AXLES):
-        row[f"P{i + 1}_af"] = float(paf[i]) if i < paf.size else math.nan
-        row[f"P{i + 1}_xi"] = float(pxi[i]) if i < pxi.size else math.nan
-    # A beam study's bridge has L = EI = 1 (centre span, its flexural rigidity), so the seed's
-    # normalisations W·L³/EI (deflections), W·L (moments) and W (reactions) all divide by W;
-    # a truss study reports member forces in lb and deflections in inches, as its seed.
-    weight = float(result.static_loads.sum()) if record.get("bridge", "beam") == "beam" else 1.0
-    table = result.maxima_table()
-    signed = table.sense / weight
-    columns = (
-        ("static_max", signed * table.max_static),
-        ("dynamic_max", signed * table.max_dynamic),
-        ("af", table.amplification_factor),
-        ("xi", table.xi),
-        ("impact", table.impact_factor),
-    )
-    for suffix, values in columns:
-        row.update(zip(_column_names(table.names, suffix), values.tolist(), strict=True))
-    return row
-
-
-@lru_cache(maxsize=16)
-def _column_names(effects: tuple[str, ...], suffix: str) -> tuple[str, ...]:
-    return tuple(f"{name}_{suffix}" for name in effects)
-
-
-def _history(result) -> dict[str, np.ndarray]:  # type: ignore[no-untyped-def]
-    return {
-        "xi": result.xi,
-        "time": result.time,
-        "effects": np.array(result.effect_names),
-        "dynamic": result.dynamic,
-        "static": result.static,
-        "interaction": result.interaction,
-        "static_loads": result.static_loads,
-        "periods": result.periods,
-    }
-
-
-def run_chunk(records: list[dict[str, object]], settings: dict[str, object]) -> list[tuple[dict[str, object], dict[str, np.ndarray] | None]]:
-    """Run a chunk of cases in this process; every case gives a row, failed or not."""
-    from threadpoolctl import threadpool_limits
-
-    faults = settings.get("faults") or {}
-    trace = settings.get("trace")
-    out = []
-    with threadpool_limits(limits=1):
-        for record in records:
-            base = {k: record[k] for k in ("case_id", "case")}
-            fault = faults.get(str(record["case"]))
-            if trace:
-                with open(trace, "a", encoding="utf-8") as fh:
-                    fh.write(f"{record['case_id']}\n")
-            try:
-                if fault == "exit":
-                    os._exit(17)
-                if fault == "raise":
-                    msg = "injected fault"
-                    raise RuntimeError(msg)
-                run = run_truss_case if record.get("bridge") == "truss" else run_case
-                result = run(record, str(settings["maxima_sampling"]), float(settings["free_vibration"]))  # type: ignore[arg-type]
-                row = {**base, **_summary(record, result)}
-                hist = _history(result) if record["case_id"] in settings["histories"] else None  # type: ignore[operator]
-            except Exception as exc:  # noqa: BLE001 - a failing case never kills the batch
-                row = {**base, "status": "failed", "error": f"{type(exc).__name__}: {exc}"}
-                hist = None
-            out.append((row, hist))
-    return out
-
-
 # -------------------------------------------------------------- execution
-def _ignore_interrupts() -> None:
-    """Worker processes leave Ctrl-C to the parent, which stops the pool and says what was saved."""
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
 def _is_worker_death(exc: BaseException) -> bool:
     names = {type(e).__name__ for e in (exc, exc.__cause__, exc.__context__) if e is not None}
     return bool(names & {"TerminatedWorkerError", "BrokenProcessPool", "KilledWorker"})
 
 
-def _isolated(records: list[dict[str, object]], settings: dict[str, object]):  # type: ignore[no-untyped-def]
+def _isolated(records: list[dict[str, object]], settings: dict[str, object]) -> ChunkRows | None:
     """Run a chunk in a fresh worker process of its own; None if the process died.
 
     A dedicated one-process pool (not loky's global reusable executor, which joblib
@@ -185,7 +106,7 @@ def _isolated(records: list[dict[str, object]], settings: dict[str, object]):  #
     """
     from joblib.externals.loky.process_executor import ProcessPoolExecutor
 
-    executor = ProcessPoolExecutor(max_workers=1, initializer=_ignore_interrupts)
+    executor = ProcessPoolExecutor(max_workers=1, initializer=ignore_interrupts)
     try:
         return executor.submit(run_chunk, records, settings).result()
     except Exception as exc:
@@ -196,24 +117,23 @@ def _isolated(records: list[dict[str, object]], settings: dict[str, object]):  #
         executor.shutdown(wait=True, kill_workers=True)
 
 
-def _recover(records: list[dict[str, object]], settings: dict[str, object]):  # type: ignore[no-untyped-def]
+def _recover(records: list[dict[str, object]], settings: dict[str, object]) -> ChunkRows:
     """A chunk whose worker died: retry it once, then case by case; a case that kills its worker fails."""
     result = _isolated(records, settings)
     if result is not None:
         return result
-    out = []
+    columns = tuple(settings["columns"])  # type: ignore[call-overload]
+    parts = []
     for record in records:
         single = _isolated([record], settings)
         if single is None:
-            row = {"case_id": record["case_id"], "case": record["case"], "status": "failed",
-                   "error": "the worker process died while computing this case (twice)"}  # fmt: skip
-            single = [(row, None)]
-        out.extend(single)
-    return out
+            single = ChunkRows.failures([record], "the worker process died while computing this case (twice)", columns)
+        parts.append(single)
+    return ChunkRows.concat(parts, columns)
 
 
 def _parallel_results(chunks: _LazyChunks, settings: dict[str, object], options: RunOptions,
-                      jobs: int) -> Iterable[tuple[int, list]]:  # fmt: skip
+                      jobs: int) -> Iterable[tuple[int, ChunkRows]]:  # fmt: skip
     """(chunk index, results) as chunks finish, on the chosen backend."""
     from joblib import Parallel, delayed
 
@@ -222,14 +142,11 @@ def _parallel_results(chunks: _LazyChunks, settings: dict[str, object], options:
             yield i, run_chunk(chunk, settings)
         return
 
-    def tagged(i: int, chunk: list[dict[str, object]]):  # type: ignore[no-untyped-def]
-        return i, run_chunk(chunk, settings)
-
     pending = set(range(len(chunks)))
     try:
         # the backend (and the loky workers' initializer) comes from _backend_context's parallel_config
         runner = Parallel(n_jobs=jobs, return_as="generator_unordered", batch_size=1)
-        for i, res in runner(delayed(tagged)(i, chunks[i]) for i in range(len(chunks))):
+        for i, res in runner(delayed(run_tagged)(i, chunks[i], settings) for i in range(len(chunks))):
             pending.discard(i)
             yield i, res
     except Exception as exc:
@@ -278,21 +195,22 @@ def write_tables(store: ResultStore, cases: pd.DataFrame, bridge: str) -> pd.Dat
     """
     n = len(cases)
     position = {cid: i for i, cid in enumerate(cases.case_id)}
-    text_cols = ("status", "error")
-    cols = result_columns(bridge)
-    data: dict[str, np.ndarray] = {c: (np.full(n, "", dtype=object) if c in text_cols else np.full(n, np.nan)) for c in cols}
+    numeric = numeric_columns(bridge)
+    data: dict[str, np.ndarray] = {c: np.full(n, "", dtype=object) for c in TEXT_COLUMNS}
+    data.update({c: np.full(n, np.nan) for c in numeric})
     data["status"][:] = "pending"
-    for row in store.read_rows():
-        i = position.get(str(row["case_id"]))
-        if i is None:
+    for chunk in store.read_chunks():  # oldest first: a case stored again (retried) takes its latest row
+        at = np.array([position.get(cid, -1) for cid in chunk.case_ids], dtype=np.int64)
+        keep = at >= 0
+        if not keep.any():
             continue
-        if row.get("status") == "failed":  # a failed row carries no results: clear older ones
-            for c in cols:
-                data[c][i] = "" if c in text_cols else np.nan
-        for c in cols:
-            v = row.get(c)
-            if v is not None:
-                data[c][i] = v
+        at = at[keep]
+        data["status"][at] = np.array(chunk.status, dtype=object)[keep]
+        data["error"][at] = np.array(chunk.error, dtype=object)[keep]
+        index = {c: j for j, c in enumerate(chunk.columns)}
+        for c in numeric:
+            j = index.get(c)
+            data[c][at] = chunk.values[keep, j] if j is not None else np.nan
     table = pd.concat([cases.reset_index(drop=True), pd.DataFrame(data)], axis=1)
     del data, position
     for col in ("tire_frequency_ratio", "series_frequency_ratio"):
@@ -339,6 +257,7 @@ def run_study(spec: StudySpec, cases: pd.DataFrame, out_dir: str | Path, options
             "maxima_sampling": spec.maxima_sampling,
             "free_vibration": spec.free_vibration,
             "histories": histories,
+            "columns": numeric_columns(spec.bridge),
             # testing aids, read here so that reused worker processes see them too
             "faults": json.loads(os.environ.get(FAULTS_ENV, "") or "{}"),
             "trace": os.environ.get(TRACE_ENV),
@@ -354,13 +273,12 @@ def run_study(spec: StudySpec, cases: pd.DataFrame, out_dir: str | Path, options
                 progress(reused, prior_failed, len(wanted), 0.0)
             context = _backend_context(options)
             with context:
-                for _, results in _parallel_results(chunks, settings, options, jobs):
-                    for row, hist in results:
-                        if hist is not None:
-                            store.write_history(str(row["case_id"]), hist)
-                    store.write_chunk([row for row, _ in results])
-                    done += len(results)
-                    failed += sum(1 for row, _ in results if row["status"] == "failed")
+                for _, chunk in _parallel_results(chunks, settings, options, jobs):
+                    for cid, hist in chunk.histories.items():
+                        store.write_history(cid, hist)
+                    store.write_chunk(chunk)
+                    done += len(chunk)
+                    failed += chunk.failed
                     if progress:
                         progress(reused + done, prior_failed + failed, len(wanted), time.perf_counter() - t0)
         except KeyboardInterrupt:
@@ -410,7 +328,7 @@ def _backend_context(options: RunOptions):  # type: ignore[no-untyped-def]
     if options.backend == "dask":
         return parallel_config(backend="dask")
     if options.backend == "loky":
-        return parallel_config(backend="loky", initializer=_ignore_interrupts)
+        return parallel_config(backend="loky", initializer=ignore_interrupts)
     return contextlib.nullcontext()
 
 

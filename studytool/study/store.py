@@ -3,10 +3,13 @@
 Layout:
 
 - `plan.csv` — the study's cases (the loader's table), written at the start of a run;
-- `results/chunk-<hash>.json` — one file per finished chunk: a summary row per case
-  (status, error, maxima), with the SHA-256 of its payload; written to a temporary
-  file and renamed, so a file is either complete or absent. A file that does not
-  parse or whose checksum fails is set aside as `.corrupt` and its cases recomputed;
+- `results/chunk-<hash>.bin` — one file per finished chunk: a JSON header line (case
+  ids, case numbers, status, error, the names of the numeric columns, the SHA-256 of
+  the rest) and the numeric results as little-endian float64, a row per case;
+  written to a temporary file and renamed, so a file is either complete or absent.
+  A file that does not parse or whose checksum fails is set aside as `.corrupt` and
+  its cases recomputed. (Stores of studytool 0.1 kept `chunk-<hash>.json`, rows as
+  JSON objects; they are still read.);
 - `histories/<case_id>.npz` — full histories of the cases that keep them;
 - `study.json` — the validated study; `manifest.json` — written last by each run;
 - `.lock` — held (flock) by the running process; released by the kernel if it dies.
@@ -27,13 +30,57 @@ import os
 import tempfile
 import time
 from collections.abc import Iterator
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from studytool.errors import StudytoolError
 
-STORE_VERSION = 1
+STORE_VERSION = 2
+LEGACY_JSON_VERSION = 1  # chunk-*.json of the first stores
+
+
+@dataclass
+class ChunkRows:
+    """Summary rows of a chunk of cases: ids, case numbers, status and error per case, the
+    numeric result columns as one float array (rows, columns; NaN where a case has no value),
+    and the histories of the cases that keep them."""
+
+    case_ids: list[str]
+    cases: list[int]
+    status: list[str]
+    error: list[str]
+    columns: tuple[str, ...]
+    values: np.ndarray
+    histories: dict[str, dict[str, np.ndarray]] = field(default_factory=dict)
+
+    def __len__(self) -> int:
+        return len(self.case_ids)
+
+    @property
+    def failed(self) -> int:
+        return sum(1 for s in self.status if s == "failed")
+
+    @classmethod
+    def concat(cls, parts: list[ChunkRows], columns: tuple[str, ...]) -> ChunkRows:
+        out = cls([], [], [], [], columns, np.empty((0, len(columns))))
+        for p in parts:
+            out.case_ids += p.case_ids
+            out.cases += p.cases
+            out.status += p.status
+            out.error += p.error
+            out.histories.update(p.histories)
+        if parts:
+            out.values = np.concatenate([p.values for p in parts], axis=0)
+        return out
+
+    @classmethod
+    def failures(cls, records: list[dict[str, object]], error: str, columns: tuple[str, ...]) -> ChunkRows:
+        """Rows that say every case of ``records`` failed with ``error``."""
+        n = len(records)
+        return cls([str(r["case_id"]) for r in records], [int(r["case"]) for r in records],  # type: ignore[call-overload]
+                   ["failed"] * n, [error] * n, columns, np.full((n, len(columns)), math.nan))  # fmt: skip
 
 
 class StoreLocked(StudytoolError):
@@ -84,12 +131,6 @@ def _json_default(value: object) -> object:
     raise TypeError(msg)
 
 
-def _encode(value: object) -> object:
-    if isinstance(value, float) and not math.isfinite(value):
-        return {"float": "inf" if value > 0 else ("-inf" if value < 0 else "nan")}
-    return value
-
-
 def _decode(value: object) -> object:
     if isinstance(value, dict) and set(value) == {"float"}:
         return float(value["float"])  # type: ignore[arg-type]
@@ -136,49 +177,93 @@ class ResultStore:
             os.close(fd)
 
     # --------------------------------------------------------------- results
-    def write_chunk(self, rows: list[dict[str, object]]) -> Path:
+    def write_chunk(self, chunk: ChunkRows) -> Path:
         """Store the summary rows of one finished chunk atomically."""
-        ids = [str(r["case_id"]) for r in rows]
-        name = "chunk-" + hashlib.sha256("\n".join(ids).encode()).hexdigest()[:16] + ".json"
-        payload = json.dumps([{k: _encode(v) for k, v in r.items()} for r in rows], default=_json_default, sort_keys=True)
-        record = {"version": STORE_VERSION, "sha256": hashlib.sha256(payload.encode()).hexdigest(), "rows": payload}
+        name = "chunk-" + hashlib.sha256("\n".join(chunk.case_ids).encode()).hexdigest()[:16] + ".bin"
+        values = np.ascontiguousarray(chunk.values, dtype="<f8")
+        header = {"version": STORE_VERSION, "case_ids": chunk.case_ids, "cases": chunk.cases, "status": chunk.status,
+                  "error": chunk.error, "columns": list(chunk.columns), "shape": list(values.shape)}  # fmt: skip
+        body = json.dumps(header, sort_keys=True).encode("utf-8")
+        header["sha256"] = hashlib.sha256(body + values.tobytes()).hexdigest()
+        line = json.dumps(header, sort_keys=True).encode("utf-8")
         path = self.results / name
-        atomic_write_text(path, json.dumps(record))
+        atomic_write_bytes(path, line + b"\n" + values.tobytes())
         return path
 
-    def read_rows(self) -> Iterator[dict[str, object]]:
-        """Every stored summary row; corrupt files are set aside and skipped."""
+    def read_chunks(self) -> Iterator[ChunkRows]:
+        """Every stored chunk, oldest first (so that a case stored again is last); corrupt files
+        are set aside and skipped."""
         if not self.results.exists():
             return
-        for path in sorted(self.results.glob("chunk-*.json")):
-            rows = self._read_chunk(path)
-            if rows is None:
+        paths = []
+        for path in [*self.results.glob("chunk-*.bin"), *self.results.glob("chunk-*.json")]:
+            with contextlib.suppress(OSError):
+                paths.append((path.stat().st_mtime_ns, path.name, path))
+        for *_, path in sorted(paths):
+            chunk = self._read_chunk(path) if path.suffix == ".bin" else self._read_legacy_chunk(path)
+            if chunk is None:
                 with contextlib.suppress(OSError):
                     os.replace(path, path.with_suffix(".corrupt"))
                 continue
-            yield from rows
+            yield chunk
 
     @staticmethod
-    def _read_chunk(path: Path) -> list[dict[str, object]] | None:
+    def _read_chunk(path: Path) -> ChunkRows | None:
+        try:
+            data = path.read_bytes()
+            line, sep, raw = data.partition(b"\n")
+            header = json.loads(line)
+            if not sep or not isinstance(header, dict) or header.get("version") != STORE_VERSION:
+                return None
+            digest = header.pop("sha256")
+            if hashlib.sha256(json.dumps(header, sort_keys=True).encode("utf-8") + raw).hexdigest() != digest:
+                return None
+            rows, cols = (int(v) for v in header["shape"])
+            values = np.frombuffer(raw, dtype="<f8").reshape(rows, cols).astype(float)
+            lists = [header[k] for k in ("case_ids", "cases", "status", "error")]
+            if len(header["columns"]) != cols or any(len(v) != rows for v in lists):
+                return None
+            return ChunkRows(*lists, tuple(header["columns"]), values)
+        except (OSError, ValueError, KeyError, TypeError):
+            return None
+
+    @staticmethod
+    def _read_legacy_chunk(path: Path) -> ChunkRows | None:
+        """A chunk of the first stores: JSON rows, non-finite floats as {"float": "nan"}."""
         try:
             record = json.loads(path.read_text(encoding="utf-8"))
             payload = record["rows"]
-            if record.get("version") != STORE_VERSION:
+            if record.get("version") != LEGACY_JSON_VERSION:
                 return None
             if hashlib.sha256(payload.encode()).hexdigest() != record["sha256"]:
                 return None
             rows = json.loads(payload)
             if not isinstance(rows, list) or not all(isinstance(r, dict) and "case_id" in r for r in rows):
                 return None
-            return [{k: _decode(v) for k, v in r.items()} for r in rows]
+            rows = [{k: _decode(v) for k, v in r.items()} for r in rows]
+            text = {"case_id", "case", "status", "error"}
+            columns = tuple(sorted({k for r in rows for k in r} - text))
+            values = np.array([[float(r.get(c, math.nan)) for c in columns] for r in rows], dtype=float)
+            return ChunkRows([str(r["case_id"]) for r in rows], [int(r["case"]) for r in rows],
+                             [str(r.get("status", "")) for r in rows], [str(r.get("error", "")) for r in rows],
+                             columns, values.reshape(len(rows), len(columns)))  # fmt: skip
         except (OSError, ValueError, KeyError, TypeError):
             return None
+
+    def read_rows(self) -> Iterator[dict[str, object]]:
+        """Every stored summary row as a dict (case_id, case, status, error and the numeric results)."""
+        for chunk in self.read_chunks():
+            for i, cid in enumerate(chunk.case_ids):
+                row: dict[str, object] = {"case_id": cid, "case": chunk.cases[i], "status": chunk.status[i],
+                                          "error": chunk.error[i]}  # fmt: skip
+                row.update(zip(chunk.columns, chunk.values[i].tolist(), strict=True))
+                yield row
 
     def statuses(self) -> dict[str, str]:
         """Status of every stored case by id, without keeping the rows."""
         out: dict[str, str] = {}
-        for r in self.read_rows():
-            out[str(r["case_id"])] = str(r.get("status", ""))
+        for chunk in self.read_chunks():
+            out.update(zip(chunk.case_ids, chunk.status, strict=True))
         return out
 
     def finished(self) -> dict[str, dict[str, object]]:

@@ -70,9 +70,9 @@ def test_a_corrupt_store_file_is_detected_and_recomputed(tmp_path):
     spec, cases = small_study(tmp_path)
     out = tmp_path / "out"
     run_study(spec, cases, out, RunOptions(backend="sequential", chunk_size=2))
-    chunks = sorted((out / "results").glob("chunk-*.json"))
+    chunks = sorted((out / "results").glob("chunk-*.bin"))
     assert len(chunks) == 3
-    chunks[0].write_text(chunks[0].read_text()[:-20])  # a partial write
+    chunks[0].write_bytes(chunks[0].read_bytes()[:-20])  # a partial write
     again = run_study(spec, cases, out, RunOptions(backend="sequential"))
     assert (again.computed, again.reused) == (2, 4)
     assert (out / "results" / (chunks[0].stem + ".corrupt")).exists()
@@ -108,7 +108,7 @@ def test_a_run_killed_with_sigkill_resumes_to_identical_results(tmp_path):
     proc = subprocess.Popen(cmd, env=env, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     results = tmp_path / "out" / "killed" / "results"
     deadline = time.time() + 120
-    while time.time() < deadline and len(list(results.glob("chunk-*.json"))) < 2:
+    while time.time() < deadline and len(list(results.glob("chunk-*.bin"))) < 2:
         time.sleep(0.05)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
@@ -147,7 +147,7 @@ def test_ctrl_c_stops_cleanly_and_says_what_was_saved(tmp_path):
     proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     results = tmp_path / "out" / "stopped" / "results"
     deadline = time.time() + 120
-    while time.time() < deadline and not list(results.glob("chunk-*.json")):
+    while time.time() < deadline and not list(results.glob("chunk-*.bin")):
         time.sleep(0.05)
     os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C sends to the terminal's foreground group
     out, err = proc.communicate(timeout=120)
@@ -181,3 +181,40 @@ def test_loky_workers_leave_ctrl_c_to_the_parent():
 
     with _backend_context(RunOptions(backend="loky")):
         assert all(Parallel(n_jobs=2)(delayed(_sigint_ignored)(i) for i in range(4)))
+
+
+def test_a_store_of_the_first_format_is_read_and_its_cases_reused(tmp_path):
+    """Chunks of studytool 0.1 (JSON rows, non-finite floats spelled out) still count as computed."""
+    import hashlib
+    import json
+
+    spec, cases = small_study(tmp_path)
+    out = tmp_path / "out"
+    run_study(spec, cases, out, RunOptions(backend="sequential", chunk_size=6))
+    rows = list(ResultStore(out).read_rows())
+    for path in (out / "results").glob("chunk-*.bin"):
+        path.unlink()
+
+    def legacy(value):
+        return {"float": "nan"} if isinstance(value, float) and value != value else value
+
+    payload = json.dumps([{k: legacy(v) for k, v in r.items()} for r in rows], sort_keys=True)
+    record = {"version": 1, "sha256": hashlib.sha256(payload.encode()).hexdigest(), "rows": payload}
+    (out / "results" / "chunk-0123456789abcdef.json").write_text(json.dumps(record))
+    before = table(out)
+    again = run_study(spec, cases, out, RunOptions(backend="sequential"))
+    assert (again.computed, again.reused) == (0, 6)
+    pd.testing.assert_frame_equal(table(out), before)
+
+
+def test_a_case_stored_again_takes_its_latest_row(tmp_path, monkeypatch):
+    spec, cases = small_study(tmp_path)
+    out = tmp_path / "out"
+    monkeypatch.setenv(FAULTS_ENV, '{"3": "raise"}')
+    run_study(spec, cases, out, RunOptions(backend="sequential", chunk_size=6))
+    assert list(table(out).status) == ["ok", "ok", "failed", "ok", "ok", "ok"]
+    monkeypatch.delenv(FAULTS_ENV)
+    retried = run_study(spec, cases, out, RunOptions(backend="sequential", retry_failed=True))
+    assert (retried.computed, retried.failed) == (1, 0)
+    assert set(table(out).status) == {"ok"}
+    assert ResultStore(out).statuses()[cases.case_id.iloc[2]] == "ok"
