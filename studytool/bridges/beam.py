@@ -23,10 +23,11 @@ import numpy as np
 from scipy import linalg
 
 from studytool.bridges.base import Effect, FloatArray, OperatorViews
+from studytool.bridges.beam_influence import DEFLECTION, MOMENT, REACTION, SHEAR, assemble, beam_operators, section_functionals
 from studytool.errors import ModelError
 
 _MERGE_TOL = 1e-9  # relative: mesh points closer than this (× length) are one node
-_KIND_CODES = {"deflection": 0, "moment": 1, "shear": 2, "reaction": 3}
+_KIND_CODES = {"deflection": DEFLECTION, "moment": MOMENT, "shear": SHEAR, "reaction": REACTION}
 
 
 def _as_tuple(value: float | tuple[float, ...] | list[float], count: int, name: str) -> tuple[float, ...]:
@@ -236,40 +237,18 @@ class BeamModel(OperatorViews):
         span_of_elem = np.clip(np.searchsorted(edges, mids) - 1, 0, nspan - 1)
         self._elem_ei = np.array(ei)[span_of_elem]
 
-        # Element stiffness matrices (w_a, θ_a, w_b, θ_b), assembled in two passes (even and odd
-        # elements) so that no two elements of one pass share a node.
-        h = self._elem_len
-        one, hh = np.ones_like(h), h * h
-        ke = (self._elem_ei / h**3)[:, None, None] * np.stack([
-            np.stack([12 * one, 6 * h, -12 * one, 6 * h], axis=-1),
-            np.stack([6 * h, 4 * hh, -6 * h, 2 * hh], axis=-1),
-            np.stack([-12 * one, -6 * h, 12 * one, -6 * h], axis=-1),
-            np.stack([6 * h, 2 * hh, -6 * h, 4 * hh], axis=-1),
-        ], axis=1)  # fmt: skip
-        idx = 2 * np.arange(h.size)[:, None] + np.arange(4)[None, :]
-        k_all = np.zeros((2 * nn, 2 * nn))
-        for part in (slice(0, None, 2), slice(1, None, 2)):
-            k_all[idx[part][:, :, None], idx[part][:, None, :]] += ke[part]
-        self._k_all = k_all
+        # Hermite elements (w_a, θ_a, w_b, θ_b) assembled; K⁻¹ with the supports held; F and K on the masses.
         self._support_nodes = _nearest(self.mesh_x, supports)
-        free_mask = np.ones(2 * nn, dtype=bool)
-        free_mask[2 * self._support_nodes] = False
-        free = np.flatnonzero(free_mask)
-        self._free = free
+        self._dof_nodes = _nearest(self.mesh_x, self.dof_positions)
         try:
-            self._kinv = np.linalg.inv(k_all[np.ix_(free, free)])
-        except np.linalg.LinAlgError as exc:  # pragma: no cover - guarded by the support check above
+            k_all, kinv_all, flexibility, stiffness = assemble(self._elem_len, self._elem_ei, self._support_nodes, self._dof_nodes)
+        except np.linalg.LinAlgError as exc:  # pragma: no cover - guarded by the support check of ContinuousBeam
             msg = "the beam is geometrically unstable; add a support"
             raise ModelError(msg) from exc
-        # Embed the inverse in all DOFs (zero rows/cols at the fixed ones).
-        kinv_all = np.zeros((2 * nn, 2 * nn))
-        kinv_all[np.ix_(free, free)] = self._kinv
-        self._kinv_all = kinv_all
-        self._dof_nodes = _nearest(self.mesh_x, self.dof_positions)
+        self._k_all, self._kinv_all = k_all, kinv_all
         w_dofs = 2 * self._dof_nodes
-        self.flexibility: FloatArray = kinv_all[np.ix_(w_dofs, w_dofs)]
-        self.stiffness: FloatArray = np.linalg.inv(self.flexibility)
-        self.stiffness = 0.5 * (self.stiffness + self.stiffness.T)
+        self.flexibility: FloatArray = flexibility
+        self.stiffness: FloatArray = stiffness
 
         # Each effect as a functional c·D (D: all mesh DOFs) plus a local term.
         k_eff = len(self.effects)
@@ -283,7 +262,7 @@ class BeamModel(OperatorViews):
         if reaction.any():
             at = positions[reaction]
             nodes = _nearest(self.mesh_x, at)
-            ok = np.isin(nodes, self._support_nodes) & (np.abs(self.mesh_x[nodes] - at) <= tol)
+            ok = (nodes[:, None] == self._support_nodes[None, :]).any(axis=1) & (np.abs(self.mesh_x[nodes] - at) <= tol)
             if not ok.all():
                 bad = [eff for eff in self.effects if eff.kind == "reaction"][int(np.flatnonzero(~ok)[0])]
                 msg = f"section {bad.name}: found a reaction at x = {bad.position:g}; expected a support position"
@@ -292,33 +271,24 @@ class BeamModel(OperatorViews):
             self._reaction_dof[reaction] = 2 * nodes
         sec = np.flatnonzero(~reaction)
         if sec.size:
-            e, xi = self._locate(positions[sec])
-            he, eie, kind = self._elem_len[e], self._elem_ei[e], self._effect_kind[sec]
-            vals = np.where(
-                (kind == _KIND_CODES["deflection"])[:, None],
-                _hermite(xi, he),
-                np.where(
-                    (kind == _KIND_CODES["moment"])[:, None],
-                    -eie[:, None] * _hermite_dd(xi, he),
-                    -eie[:, None] * _hermite_ddd(he),  # shear V = dM/dx = −EI w‴
-                ),
-            )
+            e, xi, vals = section_functionals(positions[sec], self._effect_kind[sec], self.mesh_x, self._elem_len, self._elem_ei)
             self._effect_elem[sec] = e
             self._effect_xi[sec] = xi
             self._effect_rows[sec[:, None], 2 * e[:, None] + np.arange(4)[None, :]] = vals
-        # Every linear map of the loads as rows over the mesh DOFs, so that a unit load, whose
-        # consistent load vector f(x) has four entries, needs four rows of each: with d = f K⁻¹,
+        # Every linear map of the loads as rows over the mesh DOFs (beam_influence): with d = f K⁻¹,
         # g(x) = f G (deflections of the masses), Q(x) = g K = f (G K), e(x) = f (K⁻¹ Cᵀ + R) + local
         # (C the effect functionals, R picks the support's own load for a reaction), and
         # B(x) = e(x) − Q(x) e_n = f (K⁻¹ Cᵀ + R − G K e_n) + local, e_n the influence at the masses.
         reaction_pick = np.zeros((2 * nn, k_eff))
         has_r = self._reaction_dof >= 0
         reaction_pick[self._reaction_dof[has_r], np.flatnonzero(has_r)] = 1.0
-        self._g_rows = np.ascontiguousarray(kinv_all[:, w_dofs])
-        self._q_rows = self._g_rows @ self.stiffness
-        self._e_rows = kinv_all @ self._effect_rows.T + reaction_pick
+        g_rows = kinv_all[:, w_dofs]
+        q_rows = g_rows @ self.stiffness
+        e_rows = kinv_all @ self._effect_rows.T + reaction_pick
+        self._rows = np.ascontiguousarray(np.hstack([g_rows, q_rows, e_rows, np.zeros_like(e_rows)]))
         self._node_influence = self.static_influence(self.dof_positions)  # (n, k)
-        self._b_rows = self._e_rows - self._q_rows @ self._node_influence
+        n = self.masses.size
+        self._rows[:, 2 * n + k_eff :] = e_rows - q_rows @ self._node_influence
         self._amat = self._node_influence.T @ self.stiffness
 
     # ------------------------------------------------------------------ geometry
@@ -328,22 +298,18 @@ class BeamModel(OperatorViews):
         xi = (x - self.mesh_x[e]) / self._elem_len[e]
         return e, np.clip(xi, 0.0, 1.0)
 
-    def _load_vectors(self, x: FloatArray) -> tuple[FloatArray, np.ndarray, np.ndarray, FloatArray, np.ndarray]:
-        """The four nonzero entries of the consistent load vector of a unit load at each x and their
-        DOFs, (len(x), 4) each (zero off the beam), with the element and ξ of each load."""
-        x = np.asarray(x, dtype=float).ravel()
-        tol = _MERGE_TOL * self.length
-        on = (x >= -tol) & (x <= self.length + tol)
-        e, xi = self._locate(np.clip(x, 0.0, self.length))
-        vals = _hermite(xi, self._elem_len[e]) * on[:, None]
-        cols = 2 * e[:, None] + np.arange(4)[None, :]
-        return vals, cols, e, xi, on
-
     # --------------------------------------------------------------- influence
+    def _operators(self, positions: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+        """g, Q, H, B, e at positions (S, c) from the compiled kernel."""
+        pos = np.ascontiguousarray(positions, dtype=float)
+        return beam_operators(
+            pos, self.mesh_x, self._elem_len, self._elem_ei, self.length, _MERGE_TOL * self.length, self._rows,
+            self.masses.size, len(self.effects), self._kinv_all, self._effect_elem, self._effect_xi, self._effect_kind,
+        )  # fmt: skip
+
     def nodal_deflections(self, x: FloatArray) -> FloatArray:
         """g(x): deflections of the mass DOFs under a unit load at each x, (len(x), n)."""
-        vals, cols, *_ = self._load_vectors(x)
-        return _apply(vals, cols, self._g_rows)
+        return self._operators(np.asarray(x, dtype=float).reshape(-1, 1))[0][:, 0, :]
 
     def operators(
         self, positions: FloatArray, tracks: np.ndarray | None = None
@@ -354,51 +320,16 @@ class BeamModel(OperatorViews):
         on the massless beam, E = e_nᵀ f + e(x)·P, so A = e_nᵀ K and B = e(x) − e_nᵀ Q(x)ᵀ.
         """
         pos = np.asarray(positions, dtype=float)
-        shape = pos.shape
-        c = shape[-1] if pos.ndim else 1
-        vals, cols, e, xi, on = self._load_vectors(pos.reshape(-1))
-        g = _apply(vals, cols, self._g_rows)
-        q = _apply(vals, cols, self._q_rows)
-        local = self._local_effects(e, xi, on)
-        e_x = _apply(vals, cols, self._e_rows) + local
-        b = _apply(vals, cols, self._b_rows) + local
-        # δ(xᵢ, xⱼ) = f(xᵢ) K⁻¹ f(xⱼ) over contact pairs of the same time step, plus the element's
-        # own solution when both loads are in one element.
-        v3, c3 = vals.reshape(-1, c, 4), cols.reshape(-1, c, 4)
-        block = self._kinv_all[c3[:, :, None, :, None], c3[:, None, :, None, :]]  # (S, c, c, 4, 4)
-        delta = np.einsum("sia,sijab,sjb->sij", v3, block, v3)
-        e3, xi3, on3 = e.reshape(-1, c), xi.reshape(-1, c), on.reshape(-1, c)
-        same = (e3[:, :, None] == e3[:, None, :]) & on3[:, :, None] & on3[:, None, :]
-        if same.any():
-            h = self._elem_len[e3]
-            local_pair = _fixed_fixed_deflection(
-                xi3[:, :, None], xi3[:, None, :], h[:, :, None], self._elem_ei[e3][:, :, None]
-            )
-            delta = delta + np.where(same, local_pair, 0.0)
-        hmat = delta - np.einsum("sik,sjk->sij", q.reshape(-1, c, q.shape[1]), g.reshape(-1, c, g.shape[1]))
+        shape = pos.shape if pos.ndim else (1,)
+        c = shape[-1]
+        _, q, hmat, b, e_x = self._operators(pos.reshape(-1, c))
         k = e_x.shape[1]
-        b = np.moveaxis(b.reshape(-1, c, k), 1, 2).reshape(*shape[:-1], k, c)
-        e_x = np.moveaxis(e_x.reshape(-1, c, k), 1, 2).reshape(*shape[:-1], k, c)
-        return q.reshape(*shape, -1), hmat.reshape(*shape, c), self._amat, b, e_x
+        return (q.reshape(*shape, -1), hmat.reshape(*shape, c), self._amat,
+                b.reshape(*shape[:-1], k, c), e_x.reshape(*shape[:-1], k, c))  # fmt: skip
 
     def static_influence(self, x: FloatArray) -> FloatArray:
         """e(x): every effect under a unit load at each x, (len(x), k)."""
-        vals, cols, e, xi, on = self._load_vectors(x)
-        return _apply(vals, cols, self._e_rows) + self._local_effects(e, xi, on)
-
-    def _local_effects(self, e: np.ndarray, xi: FloatArray, on: np.ndarray) -> FloatArray:
-        """The fixed-fixed element's own solution at each section for loads in its element, (len(e), k)."""
-        out = np.zeros((e.size, self._effect_elem.size))
-        rows, cols = np.nonzero((e[:, None] == self._effect_elem[None, :]) & on[:, None])
-        if rows.size:
-            elem, kind = self._effect_elem[cols], self._effect_kind[cols]
-            xp, xa, h = self._effect_xi[cols], xi[rows], self._elem_len[elem]
-            out[rows, cols] = np.where(
-                kind == _KIND_CODES["deflection"],
-                _fixed_fixed_deflection(xp, xa, h, self._elem_ei[elem]),
-                np.where(kind == _KIND_CODES["moment"], _fixed_fixed_moment(xp, xa, h), _fixed_fixed_shear(xp, xa, h)),
-            )
-        return out
+        return self._operators(np.asarray(x, dtype=float).reshape(-1, 1))[4][:, :, 0]
 
     # ----------------------------------------------------------------- dynamics
     def natural_modes(self) -> tuple[FloatArray, FloatArray]:
@@ -407,58 +338,9 @@ class BeamModel(OperatorViews):
         return 2 * np.pi / np.sqrt(omega2), modes
 
 
-def _hermite(xi: FloatArray, h: FloatArray | float) -> FloatArray:
-    """Cubic Hermite shape functions (w_a, θ_a, w_b, θ_b) at ξ, (len(ξ), 4)."""
-    xi = np.asarray(xi, dtype=float)
-    h = np.broadcast_to(np.asarray(h, dtype=float), xi.shape)
-    x2, x3 = xi * xi, xi * xi * xi
-    return np.stack([1 - 3 * x2 + 2 * x3, h * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, h * (x3 - x2)], axis=-1)
-
-
-def _hermite_dd(xi: FloatArray, h: float) -> FloatArray:
-    """Second x-derivatives of the Hermite shape functions, (len(ξ), 4)."""
-    xi = np.asarray(xi, dtype=float)
-    return np.stack([(-6 + 12 * xi) / h**2, (-4 + 6 * xi) / h, (6 - 12 * xi) / h**2, (-2 + 6 * xi) / h], axis=-1)
-
-
-def _hermite_ddd(h: FloatArray | float) -> FloatArray:
-    """Third x-derivatives of the Hermite shape functions (constant in the element), (..., 4)."""
-    h = np.asarray(h, dtype=float)
-    return np.stack([12 / h**3, 6 / h**2, -12 / h**3, 6 / h**2], axis=-1)
-
-
-def _apply(vals: FloatArray, cols: np.ndarray, rows: FloatArray) -> FloatArray:
-    """f @ rows for load vectors f given by their four nonzero entries ``vals`` at DOFs ``cols``."""
-    return np.einsum("ma,mak->mk", vals, rows[cols])
-
-
 def _nearest(grid: FloatArray, x: FloatArray) -> np.ndarray:
     """Index of the grid point nearest to each x."""
     return np.argmin(np.abs(np.asarray(grid)[None, :] - np.asarray(x, dtype=float)[:, None]), axis=1)
-
-
-def _fixed_fixed_deflection(xp: FloatArray, xa: FloatArray, h: FloatArray, ei: FloatArray) -> FloatArray:
-    """Deflection at ξ_p of a fixed-fixed element under a unit load at ξ_a."""
-    xp, xa = np.broadcast_arrays(np.asarray(xp, float), np.asarray(xa, float))
-    left = xp <= xa
-    a = np.where(left, xa, 1 - xa)
-    x = np.where(left, xp, 1 - xp)
-    b = 1 - a
-    return h**3 * b * b * x * x * (3 * a - x * (3 * a + b)) / (6 * ei)
-
-
-def _fixed_fixed_moment(xp: float, xa: FloatArray, h: float) -> FloatArray:
-    """Sagging moment at ξ_p of a fixed-fixed element under a unit load at ξ_a."""
-    a, b = xa, 1 - xa
-    ra = b * b * (3 * a + b)
-    return h * (-a * b * b + ra * xp - np.maximum(xp - a, 0.0))
-
-
-def _fixed_fixed_shear(xp: float, xa: FloatArray, h: float) -> FloatArray:
-    """Shear (dM/dx) at ξ_p of a fixed-fixed element under a unit load at ξ_a (left of the load +)."""
-    a, b = xa, 1 - xa
-    ra = b * b * (3 * a + b)
-    return ra - (xp > a).astype(float)
 
 
 def continuous_beam_periods(beam: ContinuousBeam, modes: int = 4, panels_per_span: int = 40) -> FloatArray:

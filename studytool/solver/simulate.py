@@ -146,7 +146,14 @@ def modal_analysis(model: BridgeModel) -> tuple[FloatArray, FloatArray]:
     """Circular frequencies ω_n (ascending) and mass-normalised modes of a bridge model (cached)."""
 
     def build() -> tuple[FloatArray, FloatArray]:
-        omega2, modes = linalg.eigh(np.asarray(model.stiffness, float), np.diag(np.asarray(model.masses, float)))
+        masses = np.asarray(model.masses, float)
+        if not np.all(masses > 0):
+            msg = f"bridge model: found a mass of {masses.min():g}; expected every lumped mass positive"
+            raise ModelError(msg)
+        # M is diagonal: the symmetric problem M^-½ K M^-½ v = ω² v, with Φ = M^-½ v mass-normalised
+        scale = 1.0 / np.sqrt(masses)
+        omega2, vecs = np.linalg.eigh(scale[:, None] * np.asarray(model.stiffness, float) * scale[None, :])
+        modes = scale[:, None] * vecs
         if omega2[0] <= 0:
             msg = "bridge model: the stiffness matrix is not positive definite; the structure is a mechanism"
             raise ModelError(msg)
@@ -204,7 +211,13 @@ def _build_operators(
 
 def _largest_flexibility(model: BridgeModel) -> float:
     """max |K⁻¹|: the deflection scale of a unit load, for the divergence check (cached)."""
-    return cached_per_model(model, ("flexibility",), lambda: float(np.abs(np.linalg.inv(np.asarray(model.stiffness, float))).max()))  # type: ignore[return-value]
+    def build() -> float:
+        flexibility = getattr(model, "flexibility", None)  # the beam keeps K⁻¹
+        if flexibility is None:
+            flexibility = np.linalg.inv(np.asarray(model.stiffness, float))
+        return float(np.abs(flexibility).max())
+
+    return cached_per_model(model, ("flexibility",), build)  # type: ignore[return-value]
 
 
 def _static_envelope(model: BridgeModel, vehicle: VehicleSystem, travel: float) -> tuple[FloatArray, FloatArray] | None:
