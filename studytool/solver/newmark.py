@@ -281,6 +281,8 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
     rv = np.empty(nq)
     q_r = np.empty(nq)
     amat_inv = np.zeros((nc, nc))
+    inv_on = np.zeros((nc, nc))
+    on_deck = np.empty(nc, dtype=np.int64)
     bvec = np.empty(nc)
     w = np.empty(nc)
     zmat = np.empty((nc, nc))
@@ -333,14 +335,32 @@ def integrate(  # noqa: PLR0913, PLR0915, PLR0912, C901
         for i in range(nc):
             bvec[i] = p_st[i]
         if has_unsprung:
+            # A = I + diag(m_u/(βΔt²)) (Φ_c − H) has identity rows and zero columns for the contacts
+            # off the deck (zero QΦ rows): invert it on the contacts on the deck only.
+            n_on = 0
             for i in range(nc):
-                for l in range(nc):
-                    lhs[i, l] = (1.0 if i == l else 0.0) + m_u[i] * ib * (phi[i, l] - h_all[s + 1, i, l])
                 acc = 0.0
+                loaded = False
                 for k in range(nb):
                     acc += qm[i, k] * (e_r[k] - ehat[k])
+                    if qm[i, k] != 0.0:
+                        loaded = True
                 bvec[i] -= m_u[i] * ib * acc
-            _inverse_in_place(lhs, amat_inv, perm, work_c, unit_c, nc)
+                if loaded:
+                    on_deck[n_on] = i
+                    n_on += 1
+            for a_ in range(n_on):
+                i = on_deck[a_]
+                for b_ in range(n_on):
+                    l = on_deck[b_]
+                    lhs[a_, b_] = (1.0 if i == l else 0.0) + m_u[i] * ib * (phi[i, l] - h_all[s + 1, i, l])
+            _inverse_in_place(lhs, inv_on, perm, work_c, unit_c, n_on)
+            for i in range(nc):
+                for l in range(nc):
+                    amat_inv[i, l] = 1.0 if i == l else 0.0
+            for a_ in range(n_on):
+                for b_ in range(n_on):
+                    amat_inv[on_deck[a_], on_deck[b_]] = inv_on[a_, b_]
         for i in range(nc):
             acc = 0.0
             for l in range(nc):
