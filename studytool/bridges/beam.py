@@ -245,7 +245,7 @@ class BeamModel(OperatorViews):
         except np.linalg.LinAlgError as exc:  # pragma: no cover - guarded by the support check of ContinuousBeam
             msg = "the beam is geometrically unstable; add a support"
             raise ModelError(msg) from exc
-        self._k_all, self._kinv_all = k_all, kinv_all
+        self._kinv_all = kinv_all
         w_dofs = 2 * self._dof_nodes
         self.flexibility: FloatArray = flexibility
         self.stiffness: FloatArray = stiffness
@@ -290,13 +290,6 @@ class BeamModel(OperatorViews):
         n = self.masses.size
         self._rows[:, 2 * n + k_eff :] = e_rows - q_rows @ self._node_influence
         self._amat = self._node_influence.T @ self.stiffness
-
-    # ------------------------------------------------------------------ geometry
-    def _locate(self, x: FloatArray) -> tuple[np.ndarray, FloatArray]:
-        """Element index and local coordinate ξ ∈ [0, 1] of positions on the beam."""
-        e = np.clip(np.searchsorted(self.mesh_x, x, side="right") - 1, 0, self._elem_len.size - 1)
-        xi = (x - self.mesh_x[e]) / self._elem_len[e]
-        return e, np.clip(xi, 0.0, 1.0)
 
     # --------------------------------------------------------------- influence
     def _operators(self, positions: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:

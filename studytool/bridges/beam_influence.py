@@ -20,6 +20,21 @@ DEFLECTION, MOMENT, SHEAR, REACTION = 0, 1, 2, 3  # effect kinds
 
 
 @njit(cache=True, inline="always")
+def locate(mesh_x, elem_len, x):  # type: ignore[no-untyped-def]
+    """Element e and local coordinate ξ ∈ [0, 1] of a position x on the mesh (clipped to it)."""
+    e = min(max(np.searchsorted(mesh_x, x, side="right") - 1, 0), elem_len.size - 1)
+    return e, min(max((x - mesh_x[e]) / elem_len[e], 0.0), 1.0)
+
+
+@njit(cache=True, inline="always")
+def hermite(xi, h):  # type: ignore[no-untyped-def]
+    """The cubic Hermite shape functions (w_a, θ_a, w_b, θ_b) at ξ of an element of length h."""
+    x2 = xi * xi
+    x3 = x2 * xi
+    return 1.0 - 3.0 * x2 + 2.0 * x3, h * (xi - 2.0 * x2 + x3), 3.0 * x2 - 2.0 * x3, h * (x3 - x2)
+
+
+@njit(cache=True, inline="always")
 def fixed_fixed_deflection(xp, xa, h, ei):  # type: ignore[no-untyped-def]
     """Deflection at ξ_p of a fixed–fixed element (length h, rigidity EI) under a unit load at ξ_a."""
     if xp <= xa:
@@ -56,7 +71,6 @@ def beam_operators(  # noqa: PLR0913
     beam (beyond ``tol`` of its ends) is zero.
     """
     n_steps, c = positions.shape
-    n_elem = elem_len.size
     g = np.zeros((n_steps, c, n))
     q = np.zeros((n_steps, c, n))
     hmat = np.zeros((n_steps, c, c))
@@ -72,20 +86,16 @@ def beam_operators(  # noqa: PLR0913
         for i in range(c):
             x = positions[s, i]
             on[i] = -tol <= x <= length + tol
-            xc = min(max(x, 0.0), length)
-            e = np.searchsorted(mesh_x, xc, side="right") - 1
-            e = min(max(e, 0), n_elem - 1)
+            e, xi = locate(mesh_x, elem_len, min(max(x, 0.0), length))
             h = elem_len[e]
-            xi = min(max((xc - mesh_x[e]) / h, 0.0), 1.0)
             elem[i] = e
             xis[i] = xi
-            x2 = xi * xi
-            x3 = x2 * xi
             scale = 1.0 if on[i] else 0.0
-            vals[i, 0] = scale * (1.0 - 3.0 * x2 + 2.0 * x3)
-            vals[i, 1] = scale * h * (xi - 2.0 * x2 + x3)
-            vals[i, 2] = scale * (3.0 * x2 - 2.0 * x3)
-            vals[i, 3] = scale * h * (x3 - x2)
+            n0, n1, n2, n3 = hermite(xi, h)
+            vals[i, 0] = scale * n0
+            vals[i, 1] = scale * n1
+            vals[i, 2] = scale * n2
+            vals[i, 3] = scale * n3
             for r in range(width):
                 acc[r] = 0.0
             for a in range(4):
@@ -173,16 +183,12 @@ def section_functionals(positions, kinds, mesh_x, elem_len, elem_ei):  # type: i
     xis = np.empty(m)
     vals = np.zeros((m, 4))
     for i in range(m):
-        e = min(max(np.searchsorted(mesh_x, positions[i], side="right") - 1, 0), elem_len.size - 1)
+        e, xi = locate(mesh_x, elem_len, positions[i])
         h = elem_len[e]
-        xi = min(max((positions[i] - mesh_x[e]) / h, 0.0), 1.0)
         elem[i], xis[i] = e, xi
         ei = elem_ei[e]
         if kinds[i] == DEFLECTION:
-            vals[i, 0] = 1.0 - 3.0 * xi**2 + 2.0 * xi**3
-            vals[i, 1] = h * (xi - 2.0 * xi**2 + xi**3)
-            vals[i, 2] = 3.0 * xi**2 - 2.0 * xi**3
-            vals[i, 3] = h * (xi**3 - xi**2)
+            vals[i, 0], vals[i, 1], vals[i, 2], vals[i, 3] = hermite(xi, h)
         elif kinds[i] == MOMENT:
             vals[i, 0] = -ei * (-6.0 + 12.0 * xi) / h**2
             vals[i, 1] = -ei * (-4.0 + 6.0 * xi) / h

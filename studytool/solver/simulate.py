@@ -322,7 +322,8 @@ def simulate_crossing(
     length = float(model.length)
     beta = settings.newmark_beta
     limit = stability_limit(beta)
-    t_bound = _shortest_period_bound(dyn, vehicle) if settings.steps is None or math.isfinite(limit) else 0.0
+    conditional = math.isfinite(limit)  # β < 1/4: Δt must stay below limit · T_min
+    t_bound = _shortest_period_bound(dyn, vehicle) if settings.steps is None or conditional else math.inf
     if settings.steps is None:
         dt_target = t_bound / settings.steps_per_period
         n_cross = max(2, math.ceil(length / (speed * dt_target)))
@@ -336,7 +337,7 @@ def simulate_crossing(
         n_total += math.ceil(settings.free_vibration * dyn.periods[0] / dt - 1e-9)
 
     ops = crossing_operators(model, vehicle.offsets, vehicle.tracks, n_cross, n_total)
-    if dt > limit * t_bound:
+    if conditional and dt > limit * t_bound:
         t_min, at = _coupled_shortest_period(dyn, vehicle, ops.qm_all, ops.h_all)
         if dt > limit * t_min:
             msg = (
